@@ -76,7 +76,9 @@ endforeach
 
 subdir('libwear')
 subdir('plugins')
-subdir('pywear')
+if fs.exists('pywear/meson.build')  # TEMP guard while pywear is written
+  subdir('pywear')
+endif
 subdir('tests')
 if get_option('fuzz')
   subdir('fuzz')

@@ -36,6 +36,8 @@ void wear_ctx_unref(WearCtx *ctx) {
   if (!ctx || --ctx->refcount > 0)
     return;
   /* Modules stay mapped (RTLD_NODELETE); only our bookkeeping goes. */
+  for (int i = 0; i < ctx->nmodules; i++)
+    free(ctx->modules[i]);
   free(ctx->modules);
   free(ctx->scan);
   free(ctx->unbuilt_buf);

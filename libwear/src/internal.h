@@ -63,7 +63,7 @@ struct WearCtx {
   int nplugin_dirs;
   char **data_dirs;
   int ndata_dirs;
-  WearPluginModule *modules; /* opened modules, resident */
+  WearPluginModule **modules; /* opened modules, resident; stable addresses */
   int nmodules;
   /* known plugins left out of this build (from wear_config.h), split once */
   char *unbuilt_buf;

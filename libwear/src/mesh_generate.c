@@ -391,17 +391,19 @@ static void disc_point(int64_t a, int64_t b, int nr, double radius, double *p) {
     p[0] = p[1] = 0;
     return;
   }
+  /* Position along the ring as an angle, a quarter turn per side; each branch owns one corner
+   * so that a node is placed by one formula. */
   const double q = atan(1.0); /* pi / 4 */
-  double s, theta;
-  if (a == m && b > -m) /* right side, corners (m, m) included */
-    s = (double)b / m, theta = q * s;
-  else if (b == m) /* top side, (-m, m) included */
-    s = (double)a / m, theta = 2 * q - q * s;
-  else if (a == -m) /* left side, (-m, -m) included */
-    s = (double)b / m, theta = 4 * q - q * s;
-  else /* bottom side, (m, -m) included */
-    s = (double)a / m, theta = 6 * q + q * s;
-  double r = m == nr ? radius : radius * (double)m / nr;
+  double mm = (double)m, theta;
+  if (a == m && b > -m) /* right side and corner (m, m) */
+    theta = q * ((double)b / mm);
+  else if (b == m) /* top side and corner (-m, m) */
+    theta = 2 * q - q * ((double)a / mm);
+  else if (a == -m) /* left side and corner (-m, -m) */
+    theta = 4 * q - q * ((double)b / mm);
+  else /* bottom side and corner (m, -m) */
+    theta = 6 * q + q * ((double)a / mm);
+  double r = m == nr ? radius : radius * mm / nr;
   p[0] = r * cos(theta);
   p[1] = r * sin(theta);
 }

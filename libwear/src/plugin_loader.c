@@ -155,16 +155,18 @@ static int open_module(WearCtx *ctx, const char *path, const char *expect, int *
              "plugin file %s calls itself '%s', expected '%s' (file wear-%s.so)", path, d->name,
              expect, d->name);
   for (int i = 0; i < ctx->nmodules; i++)
-    WEAR_CHECK(ctx, strcmp(ctx->modules[i].name, d->name), WEAR_ERR_PLUGIN,
+    WEAR_CHECK(ctx, strcmp(ctx->modules[i]->name, d->name), WEAR_ERR_PLUGIN,
                "duplicate plugin '%s': %s is already loaded from %s", d->name, path,
-               ctx->modules[i].path);
+               ctx->modules[i]->path);
   WEAR_CALL(check_descriptor(ctx, d, path));
-  WearPluginModule *grown =
+  WearPluginModule **grown =
       wear_realloc_array(ctx->modules, (size_t)ctx->nmodules + 1, sizeof *grown);
   WEAR_CHECK(ctx, grown, WEAR_ERR_MEMORY, "out of memory registering plugin %s", d->name);
   ctx->modules = grown;
-  WearPluginModule *m = &ctx->modules[ctx->nmodules];
-  memset(m, 0, sizeof *m);
+  /* each module record has its own allocation: effects keep pointers to it */
+  WearPluginModule *m = wear_calloc(1, sizeof *m);
+  WEAR_CHECK(ctx, m, WEAR_ERR_MEMORY, "out of memory registering plugin %s", d->name);
+  ctx->modules[ctx->nmodules] = m;
   wear_strlcpy(m->name, d->name, sizeof m->name);
   wear_strlcpy(m->path, path, sizeof m->path);
   m->desc = d;
@@ -178,7 +180,7 @@ static int open_module(WearCtx *ctx, const char *path, const char *expect, int *
 
 static int find_loaded(const WearCtx *ctx, const char *name) {
   for (int i = 0; i < ctx->nmodules; i++)
-    if (!strcmp(ctx->modules[i].name, name))
+    if (!strcmp(ctx->modules[i]->name, name))
       return i;
   return -1;
 }
@@ -226,7 +228,7 @@ int wear_plugin_load(WearCtx *ctx, const char *name, const WearPluginModule **ou
              "plugin name '%s': lower case letters, digits and _ only", name ? name : "(null)");
   int idx = find_loaded(ctx, name);
   if (idx >= 0) {
-    *out = &ctx->modules[idx];
+    *out = ctx->modules[idx];
     return WEAR_OK;
   }
   SearchPath sp;
@@ -239,7 +241,7 @@ int wear_plugin_load(WearCtx *ctx, const char *name, const WearPluginModule **ou
       continue;
     rc = open_module(ctx, path, name, &idx);
     if (rc == WEAR_OK)
-      *out = &ctx->modules[idx];
+      *out = ctx->modules[idx];
     search_path_free(&sp);
     return rc;
   }
@@ -346,7 +348,7 @@ int wear_ctx_plugin_info(WearCtx *ctx, int index, WearPluginInfo *info) {
   memset(info, 0, sizeof *info);
   int v = ctx->scan[index];
   if (v >= 0) {
-    fill_info(&ctx->modules[v], info);
+    fill_info(ctx->modules[v], info);
   } else {
     int u = -v - 1;
     info->name = ctx->unbuilt_name[u];

@@ -187,6 +187,10 @@ int wear_scene_add_field(WearScene *scene, const char *name, const char *unit, i
                WEAR_ERR_ARGUMENT,
                "field '%s' exists on %s with %d components; asked for %s with %d", name,
                wear_location_name(f->location), f->ncomp, wear_location_name(location), ncomp);
+    /* particles or a surface may have changed size since the field was made */
+    if (f->count != count)
+      WEAR_CHECK(ctx, wear_field_resize(f, count) == WEAR_OK, WEAR_ERR_MEMORY,
+                 "out of memory resizing field '%s'", name);
     *out = f;
     return WEAR_OK;
   }

@@ -684,6 +684,16 @@ static int read_keyval(Toml *t) {
                                     : "'%s' is already a table, it cannot take a value", sub);
       node.type = NODE_VALUE;
       WEAR_CALL(node_add(t, &node));
+      /* Callers see only the joined key: a."b.c" and a.b.c would be the same to them. */
+      TomlNode flat;
+      size_t fl = strlen(name);
+      flat.path[0] = 0xFF; /* no part length is 0xFF, so flat names never meet paths */
+      memcpy(flat.path + 1, name, fl);
+      flat.plen = (int)fl + 1;
+      flat.type = NODE_VALUE;
+      if (node_find(t, &flat) >= 0)
+        return toml_error(t, start, "key '%s' is defined twice (once with a quoted dot)", name);
+      WEAR_CALL(node_add(t, &flat));
     } else if (idx < 0) {
       node.type = NODE_DOTTED;
       WEAR_CALL(node_add(t, &node));

@@ -11,6 +11,9 @@ core_tests = {
   'checkpoint_kill': 'test_checkpoint_kill.c',
 }
 foreach name, src : core_tests
+  if not fs.exists(src)  # TEMP guard while tests are written
+    continue
+  endif
   exe = executable('test_' + name, src,
     dependencies: [wear_dep, hdf5_dep],
     include_directories: include_directories('../../libwear/src'),
@@ -23,5 +26,13 @@ endforeach
 if not wheel
   test('external_pkgconfig', find_program('test_external_pkgconfig.sh'),
     args: [meson.project_build_root(), meson.current_source_dir() / 'external_program.c'],
-    env: test_env, suite: 'core', timeout: 300, is_parallel: false)
+    env: test_env, suite: 'install', timeout: 300, is_parallel: false)
 endif
+
+# Physics plugins bring their own tests: tests/c/plugins_<name>/meson.build, included when the
+# plugin is built (variables: test_env, wear_dep and the plugin's own, see plugins/<name>/).
+foreach name, why : known_plugins
+  if why == 'built' and fs.exists('plugins_' + name / 'meson.build')
+    subdir('plugins_' + name)
+  endif
+endforeach

@@ -14,4 +14,5 @@ export PKG_CONFIG_SYSROOT_DIR=$stage
 flags=$(pkg-config --cflags --libs wear)
 cc -std=c11 -o "$stage/user_program" "$src" $flags
 libdir=$(pkg-config --variable=libdir wear)
-LD_LIBRARY_PATH="$stage$libdir" "$stage/user_program"
+case "$libdir" in "$stage"*) ;; *) libdir="$stage$libdir" ;; esac  # pkgconf may add the sysroot
+LD_LIBRARY_PATH="$libdir" "$stage/user_program"

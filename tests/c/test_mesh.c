@@ -378,7 +378,7 @@ static void test_kuhn_quality(void) {
   wear_mesh_destroy(&m);
 
   /* A regular tet: aspect 1, every dihedral acos(1/3). */
-  const double xyz[] = {1, 1, 1, 1, -1, -1, -1, 1, -1, -1, -1, 1};
+  const double xyz[] = {1, 1, 1, -1, 1, -1, 1, -1, -1, -1, -1, 1};
   const int64_t tet[] = {0, 1, 2, 3};
   CHECK_OK(ctx, wear_mesh_create(ctx, &m));
   CHECK_OK(ctx, wear_mesh_set_nodes(m, 4, xyz));
@@ -488,18 +488,18 @@ static void test_quadratic(void) {
  * rings of the square grid are spread evenly over the circle), so its volume and side area are
  * those of the regular polygon, and they approach pi R^2 L and 2 pi R L from below as h^2. */
 static void test_cylinder(void) {
-  const double R = 0.05, L = 0.2;
+  const double R = 0.05, L = 0.1; /* nz = 2 nr: cells about as tall as wide */
   const int nrs[3] = {4, 8, 16};
   double err_v[3], err_s[3];
   for (int i = 0; i < 3; i++) {
     int nr = nrs[i];
     WearMesh *m = NULL;
-    CHECK_OK(ctx, wear_mesh_cylinder(ctx, R, L, nr, nr, 1, &m));
+    CHECK_OK(ctx, wear_mesh_cylinder(ctx, R, L, nr, 2 * nr, 1, &m));
     if (!m)
       return;
     int64_t ns = 2 * nr + 1, nsides = 8 * nr;
-    CHECK(wear_mesh_node_count(m) == ns * ns * (nr + 1));
-    CHECK(wear_mesh_tet_count(m) == 6 * 4 * nr * nr * nr);
+    CHECK(wear_mesh_node_count(m) == ns * ns * (2 * nr + 1));
+    CHECK(wear_mesh_tet_count(m) == 6 * 4 * nr * nr * 2 * nr);
     CHECK_OK(ctx, wear_mesh_check(m));
     double polygon = 0.5 * nsides * R * R * sin(2 * PI / nsides);
     double perimeter = nsides * 2 * R * sin(PI / nsides);
@@ -534,12 +534,14 @@ static void test_cylinder(void) {
     WearMeshQuality q;
     CHECK_OK(ctx, wear_mesh_quality(m, &q));
     CHECK(q.ninverted == 0 && q.ndegenerate == 0 && q.min_volume > 0);
-    printf("cylinder nr = nz = %2d: volume error %.4e, side area error %.4e, dihedral "
+    printf("cylinder nr = %2d, nz = 2 nr: volume error %.4e, side area error %.4e, dihedral "
            "%.1f..%.1f deg, aspect max %.3f mean %.3f\n",
            nr, err_v[i] / (PI * R * R * L), err_s[i] / (2 * PI * R * L), q.min_dihedral_deg,
            q.max_dihedral_deg, q.max_aspect_ratio, q.mean_aspect_ratio);
-    /* Refining keeps the shapes: the map is scale-free, so the worst angle must not decay. */
-    CHECK(q.min_dihedral_deg > 20 && q.max_dihedral_deg < 160 && q.max_aspect_ratio < 5);
+    /* Bounds, not analytic values: the map is the same at every scale, so refining must not
+     * degrade the shapes (measured 32..121 degrees, aspect < 1.94 for nr 4..16, against
+     * 45..90 and 1.71 for the Kuhn cube). */
+    CHECK(q.min_dihedral_deg > 30 && q.max_dihedral_deg < 125 && q.max_aspect_ratio < 2.2);
     wear_mesh_destroy(&m);
   }
   for (int i = 0; i < 2; i++) {

@@ -54,9 +54,10 @@ int main(void) {
   WearScene *s = demo_scene(ctx, 1);
   CHECK_FAILS(ctx, wear_scene_step(s), WEAR_ERR_STATE, "before wear_scene_setup");
   CHECK_OK(ctx, wear_scene_setup(s));
+  /* the provider moves first; probe and cool keep the order the scene gave them */
   CHECK(strcmp(wear_effect_name(wear_scene_effect_at(s, 0)), "init") == 0);
-  CHECK(strcmp(wear_effect_name(wear_scene_effect_at(s, 1)), "cool") == 0);
-  CHECK(strcmp(wear_effect_name(wear_scene_effect_at(s, 2)), "probe") == 0);
+  CHECK(strcmp(wear_effect_name(wear_scene_effect_at(s, 1)), "probe") == 0);
+  CHECK(strcmp(wear_effect_name(wear_scene_effect_at(s, 2)), "cool") == 0);
   /* only what the scene names: no dem, quench, elastic ... and none of the test modules */
   CHECK(strcmp(wear_scene_plugins(s), "probe,decay,fill") == 0);
   CHECK(wear_ctx_loaded_count(ctx) == 3);
@@ -71,7 +72,7 @@ int main(void) {
   const double *t = wear_field_data(T);
   for (int64_t i = 0; i < wear_field_count(T); i++)
     CHECK_CLOSE(t[i], exact, 1e-10, "exact propagator: round-off only");
-  CHECK_CLOSE(wear_effect_clock(wear_scene_effect_at(s, 1)), 20.0, 1e-12, "40 x 0.5 s");
+  CHECK_CLOSE(wear_effect_clock(wear_scene_effect_at(s, 2)), 20.0, 1e-12, "40 x 0.5 s");
   int64_t nrows;
   int ncols;
   const double *rows;
@@ -81,9 +82,12 @@ int main(void) {
   CHECK(strcmp(cols, "step,time[s],distance[m],temperature.min[K],temperature.max[K],"
                      "temperature.mean[K]") == 0);
   if (nrows == 40 && ncols == 6) {
+    /* probe runs before cool in each step here, so row k sees k-1 cooling steps */
     CHECK(rows[0] == 1.0 && rows[39 * 6] == 40.0);
-    CHECK_CLOSE(rows[1], 0.5, 1e-15, "one step of 0.5 s");
-    CHECK_CLOSE(rows[39 * 6 + 5], exact, 1e-10, "mean of a uniform field");
+    CHECK_CLOSE(rows[1], 0.0, 0, "probe ran before the first cooling step");
+    CHECK_CLOSE(rows[39 * 6 + 1], 19.5, 1e-12, "39 x 0.5 s");
+    CHECK_CLOSE(rows[39 * 6 + 5], 293.15 + 830.0 * exp(-19.5 / 20.0), 1e-10,
+                "mean of a uniform field, exact propagator");
   }
   /* parameters are frozen after setup */
   WearEffect *cool;
