@@ -137,6 +137,7 @@ const char *wear_particle_array_unit(int which);
 
 /* ---- surfaces ------------------------------------------------------------------------------ */
 struct WearSurface {
+  WearCtx *ctx; /* for error messages; the scene holds the reference */
   char name[WEAR_NAME_MAX];
   int64_t nnodes, ntris;
   double *xyz;

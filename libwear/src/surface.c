@@ -94,6 +94,7 @@ int wear_surface_init(WearSurface *s, const char *name, int64_t nnodes, const do
   s->nnodes = nnodes;
   s->ntris = ntris;
   s->generation = wear_next_generation();
+  s->ctx = ctx;
   return WEAR_OK;
 }
 
@@ -248,7 +249,7 @@ uint64_t wear_surface_generation(const WearSurface *s) { return s ? s->generatio
 /* WearSurface carries no context, so these errors record no message (status only). */
 int wear_surface_set_motion(WearSurface *s, const double velocity[3], const double omega[3],
                             const double origin[3]) {
-  WEAR_CHECK(NULL, s, WEAR_ERR_ARGUMENT, "surface: NULL");
+  WEAR_CHECK(s ? s->ctx : NULL, s, WEAR_ERR_ARGUMENT, "surface: NULL");
   static const double zero[3] = {0, 0, 0};
   const double *v[3] = {velocity ? velocity : zero, omega ? omega : zero,
                         origin ? origin : zero};
@@ -257,7 +258,7 @@ int wear_surface_set_motion(WearSurface *s, const double velocity[3], const doub
   /* All checked first: a refused call keeps the previous motion. */
   for (int a = 0; a < 3; a++)
     for (int c = 0; c < 3; c++)
-      WEAR_CHECK(NULL, isfinite(v[a][c]), WEAR_ERR_RANGE,
+      WEAR_CHECK(s->ctx, isfinite(v[a][c]), WEAR_ERR_RANGE,
                  "surface '%s': %s[%d] = %g %s: must be finite", s->name, what[a], c,
                  v[a][c], unit[a]);
   memcpy(s->velocity, v[0], sizeof s->velocity);
@@ -268,7 +269,7 @@ int wear_surface_set_motion(WearSurface *s, const double velocity[3], const doub
 
 int wear_surface_get_motion(const WearSurface *s, double velocity[3], double omega[3],
                             double origin[3]) {
-  WEAR_CHECK(NULL, s, WEAR_ERR_ARGUMENT, "surface: NULL");
+  WEAR_CHECK(s ? s->ctx : NULL, s, WEAR_ERR_ARGUMENT, "surface: NULL");
   if (velocity)
     memcpy(velocity, s->velocity, sizeof s->velocity);
   if (omega)
@@ -279,8 +280,8 @@ int wear_surface_get_motion(const WearSurface *s, double velocity[3], double ome
 }
 
 int wear_surface_positions(const WearSurface *s, double t, double *out) {
-  WEAR_CHECK(NULL, s && (out || s->nnodes == 0), WEAR_ERR_ARGUMENT, "surface: NULL argument");
-  WEAR_CHECK(NULL, isfinite(t), WEAR_ERR_RANGE, "surface '%s': t = %g s: must be finite",
+  WEAR_CHECK(s ? s->ctx : NULL, s && (out || s->nnodes == 0), WEAR_ERR_ARGUMENT, "surface: NULL argument");
+  WEAR_CHECK(s->ctx, isfinite(t), WEAR_ERR_RANGE, "surface '%s': t = %g s: must be finite",
              s->name, t);
   double shift[3] = {s->velocity[0] * t, s->velocity[1] * t, s->velocity[2] * t};
   double w = sqrt(dot3(s->omega, s->omega));
@@ -306,7 +307,7 @@ int wear_surface_positions(const WearSurface *s, double t, double *out) {
 }
 
 int wear_surface_area(const WearSurface *s, double *area) {
-  WEAR_CHECK(NULL, s && area, WEAR_ERR_ARGUMENT, "surface: NULL argument");
+  WEAR_CHECK(s ? s->ctx : NULL, s && area, WEAR_ERR_ARGUMENT, "surface: NULL argument");
   double sum = 0.0;
   for (int64_t t = 0; t < s->ntris; t++) {
     const int64_t *tri = s->tris + 3 * t;
