@@ -76,7 +76,7 @@ endforeach
 
 subdir('libwear')
 subdir('plugins')
-if fs.exists('pywear/meson.build')  # TEMP guard while pywear is written
+if py.found()
   subdir('pywear')
 endif
 subdir('tests')

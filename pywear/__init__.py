@@ -21,16 +21,23 @@ except ImportError as exc:  # pragma: no cover - depends on the installation
 _HEADER_VERSION = (lib.WEAR_VERSION_MAJOR, lib.WEAR_VERSION_MINOR, lib.WEAR_VERSION_PATCH)
 
 
-def _check_library_version():
-    header = 10000 * _HEADER_VERSION[0] + 100 * _HEADER_VERSION[1] + _HEADER_VERSION[2]
-    runtime = int(lib.wear_version_number())
-    if header != runtime:
-        built = ".".join(str(v) for v in _HEADER_VERSION)
-        loaded = ffi.string(lib.wear_version_string()).decode("utf-8", "replace")
-        raise ImportError(
-            f"pywear was built against libwear {built} (wear.h) but the libwear it loaded is "
+def _version_mismatch(header, runtime, loaded):
+    """The ImportError text when the header version (major, minor, patch) differs from the
+    runtime wear_version_number(); None when they agree."""
+    number = 10000 * header[0] + 100 * header[1] + header[2]
+    if number == runtime:
+        return None
+    built = ".".join(str(v) for v in header)
+    return (f"pywear was built against libwear {built} (wear.h) but the libwear it loaded is "
             f"{loaded} (wear_version_number() = {runtime}); rebuild pywear against the library "
             "it runs with, or fix the library search path")
+
+
+def _check_library_version():
+    loaded = ffi.string(lib.wear_version_string()).decode("utf-8", "replace")
+    message = _version_mismatch(_HEADER_VERSION, int(lib.wear_version_number()), loaded)
+    if message is not None:
+        raise ImportError(message)
 
 
 _check_library_version()

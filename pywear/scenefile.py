@@ -31,7 +31,9 @@ unknown table or key (UnknownKeyError naming the closest known one), a wrong typ
 (ArgumentError), a mesh file that does not exist (WearIOError naming the resolved path).
 """
 
+import contextlib
 import difflib
+import io
 import os
 import re
 import tomllib
@@ -183,13 +185,17 @@ class _Reader:
             why = "is not a file" if os.path.exists(path) else "does not exist"
             raise WearIOError(f"{self.origin}: [mesh] path = {rel!r}: mesh file {path} {why}")
         import meshio
+        chatter = io.StringIO()
         try:
-            m = meshio.read(path)
+            # meshio prints on failure and may even call sys.exit(): keep both in here.
+            with contextlib.redirect_stdout(chatter), contextlib.redirect_stderr(chatter):
+                m = meshio.read(path)
         except OSError as exc:
             raise WearIOError(f"{self.origin}: [mesh] cannot read mesh file {path}: {exc}") from None
-        except Exception as exc:  # meshio raises many kinds on a malformed file
+        except (Exception, SystemExit) as exc:  # meshio raises many kinds on a malformed file
+            detail = " ".join(chatter.getvalue().split()) or f"{type(exc).__name__}: {exc}"
             raise FormatError(f"{self.origin}: [mesh] cannot read mesh file {path}: "
-                              f"{type(exc).__name__}: {exc}") from None
+                              f"{detail}") from None
         return Mesh.from_meshio(m, region_names=names or None)
 
     def materials(self, scene, table):

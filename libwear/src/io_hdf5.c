@@ -555,13 +555,76 @@ static int check_names(WearScene *scene, const char *path) {
   return WEAR_OK;
 }
 
-static int fsync_file(const char *path) {
-  int fd = open(path, O_RDONLY);
-  if (fd < 0)
-    return errno;
-  int err = fsync(fd) != 0 ? errno : 0;
-  close(fd);
-  return err;
+/* write(2) all of buf, retrying short writes. */
+static int write_fully(int fd, const unsigned char *buf, size_t n) {
+  while (n > 0) {
+    ssize_t w = write(fd, buf, n > ((size_t)1 << 30) ? ((size_t)1 << 30) : n);
+    if (w < 0 && errno == EINTR)
+      continue;
+    if (w <= 0)
+      return w < 0 ? errno : EIO;
+    buf += w;
+    n -= (size_t)w;
+  }
+  return 0;
+}
+
+/* The file is built by HDF5 in memory (core driver, no backing store) and written out by us:
+ * with HDF5 writing to disk itself, a failing write (disk full) makes H5Fclose fail and leaves
+ * a half-closed file id behind that HDF5 later crashes on.  This way every disk error is a
+ * plain write(2) error, at the price of holding the file image twice while saving. */
+static int build_image(Io *io, const char *label, WearScene *scene, int checkpoint,
+                       unsigned char **image, size_t *size) {
+  int rc = WEAR_OK;
+  *image = NULL;
+  *size = 0;
+  hid_t fapl = strong_fapl();
+  if (fapl < 0 || H5Pset_fapl_core(fapl, (size_t)1 << 20, 0) < 0) {
+    rc = H5_ERR(io, WEAR_ERR_IO, "cannot prepare to write the file", "");
+    h5close(&fapl);
+    return rc;
+  }
+  /* the name only labels the in-memory file; nothing is created under it */
+  io->file = H5Fcreate(label, H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+  h5close(&fapl);
+  if (io->file < 0)
+    return H5_ERR(io, WEAR_ERR_IO, "cannot create the file in memory", "");
+  if (scene->mesh)
+    rc = write_mesh(io, scene->mesh);
+  if (!rc)
+    rc = write_fields(io, scene);
+  if (!rc)
+    rc = write_particles(io, &scene->particles);
+  if (!rc)
+    rc = write_surfaces(io, scene);
+  if (!rc)
+    rc = write_series(io, scene);
+  if (!rc)
+    rc = write_materials(io, scene);
+  if (!rc)
+    rc = write_meta(io, scene, checkpoint);
+  if (!rc && checkpoint)
+    rc = write_checkpoint(io, scene);
+  if (!rc && H5Fflush(io->file, H5F_SCOPE_GLOBAL) < 0)
+    rc = H5_ERR(io, WEAR_ERR_IO, "cannot flush the file", "");
+  ssize_t n = rc ? -1 : H5Fget_file_image(io->file, NULL, 0);
+  if (!rc && n <= 0)
+    rc = H5_ERR(io, WEAR_ERR_IO, "cannot size the file image", "");
+  if (!rc && !(*image = malloc((size_t)n)))
+    rc = WEAR_ERROR(io->ctx, WEAR_ERR_MEMORY, "'%s': no memory for a file image of %zd bytes",
+                    io->path, n);
+  if (!rc && H5Fget_file_image(io->file, *image, (size_t)n) != n)
+    rc = H5_ERR(io, WEAR_ERR_IO, "cannot copy the file image", "");
+  if (H5Fclose(io->file) < 0 && !rc)
+    rc = H5_ERR(io, WEAR_ERR_IO, "cannot close the file", "");
+  io->file = -1;
+  if (rc) {
+    free(*image);
+    *image = NULL;
+    return rc;
+  }
+  *size = (size_t)n;
+  return WEAR_OK;
 }
 
 static int save_file(WearScene *scene, const char *path, int checkpoint) {
@@ -576,63 +639,41 @@ static int save_file(WearScene *scene, const char *path, int checkpoint) {
   WEAR_CHECK(ctx, tmp, WEAR_ERR_MEMORY, "no memory for a path");
   snprintf(tmp, len, "%s.tmp-%ld", path, (long)getpid());
 
+  /* the temporary first: a missing or read-only directory fails before any work */
+  int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd < 0) {
+    int rc = WEAR_ERROR(ctx, WEAR_ERR_IO, "cannot save '%s': cannot create '%s': %s", path, tmp,
+                        strerror(errno));
+    free(tmp);
+    return rc;
+  }
   Quiet q;
   quiet_begin(&q);
   Io io = {ctx, path, -1};
-  int rc = WEAR_OK, created = 0;
-  hid_t fapl = strong_fapl();
-  if (fapl < 0) {
-    rc = H5_ERR(&io, WEAR_ERR_IO, "cannot prepare to write the file", "");
-    goto done;
-  }
-  created = 1; /* from here on a failure removes whatever tmp became */
-  io.file = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
-  if (io.file < 0) {
-    rc = H5_ERR(&io, WEAR_ERR_IO, "cannot create the temporary file", tmp);
-    goto done;
-  }
-  if (scene->mesh)
-    rc = write_mesh(&io, scene->mesh);
-  if (!rc)
-    rc = write_fields(&io, scene);
-  if (!rc)
-    rc = write_particles(&io, &scene->particles);
-  if (!rc)
-    rc = write_surfaces(&io, scene);
-  if (!rc)
-    rc = write_series(&io, scene);
-  if (!rc)
-    rc = write_materials(&io, scene);
-  if (!rc)
-    rc = write_meta(&io, scene, checkpoint);
-  if (!rc && checkpoint)
-    rc = write_checkpoint(&io, scene);
-  if (!rc && H5Fflush(io.file, H5F_SCOPE_GLOBAL) < 0)
-    rc = H5_ERR(&io, WEAR_ERR_IO, "cannot flush the file", "");
-  if (H5Fclose(io.file) < 0 && !rc)
-    rc = H5_ERR(&io, WEAR_ERR_IO, "cannot close the file", "");
-  io.file = -1;
-  if (!rc) {
-    int err = fsync_file(tmp);
-    if (err)
-      rc = WEAR_ERROR(ctx, WEAR_ERR_IO, "'%s': cannot fsync the temporary file '%s': %s", path,
-                      tmp, strerror(err));
-  }
+  unsigned char *image = NULL;
+  size_t size = 0;
+  int rc = build_image(&io, tmp, scene, checkpoint, &image, &size);
+  quiet_end(&q);
+  int err = 0;
+  if (!rc && (err = write_fully(fd, image, size)) != 0)
+    rc = WEAR_ERROR(ctx, WEAR_ERR_IO, "cannot save '%s': writing '%s' failed: %s", path, tmp,
+                    strerror(err));
+  if (!rc && fsync(fd) != 0)
+    rc = WEAR_ERROR(ctx, WEAR_ERR_IO, "cannot save '%s': fsync of '%s' failed: %s", path, tmp,
+                    strerror(errno));
+  if (close(fd) != 0 && !rc)
+    rc = WEAR_ERROR(ctx, WEAR_ERR_IO, "cannot save '%s': closing '%s' failed: %s", path, tmp,
+                    strerror(errno));
+  free(image);
   if (!rc && rename(tmp, path) != 0)
     rc = WEAR_ERROR(ctx, WEAR_ERR_IO, "cannot rename '%s' onto '%s': %s", tmp, path,
                     strerror(errno));
-done:
-  h5close(&fapl);
-  if (io.file >= 0)
-    H5Fclose(io.file);
-  quiet_end(&q);
-  if (rc && created)
+  if (rc)
     unlink(tmp); /* the old file at path, if any, was never touched */
   free(tmp);
   if (rc)
     return rc;
-  int err = wear_io_fsync_dir(path);
-  if (err)
+  if ((err = wear_io_fsync_dir(path)) != 0)
     return WEAR_ERROR(ctx, WEAR_ERR_IO, "'%s': cannot fsync its directory: %s", path,
                       strerror(err));
   WEAR_CALL(wear_xdmf_write(scene, path));
@@ -905,6 +946,7 @@ static int read_strings(Io *io, hid_t id, int is_attr, const char *obj, char ***
       goto done;
     }
     if ((mt = H5Tcopy(H5T_C_S1)) < 0 || H5Tset_size(mt, H5T_VARIABLE) < 0 ||
+        H5Tset_cset(mt, H5Tget_cset(t)) < 0 ||
         (n > 0 && (is_attr ? H5Aread(id, mt, raw)
                            : H5Dread(id, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, raw)) < 0)) {
       rc = H5_ERR(io, WEAR_ERR_FORMAT, "cannot read", obj);
@@ -933,6 +975,7 @@ static int read_strings(Io *io, hid_t id, int is_attr, const char *obj, char ***
     }
     /* NULLPAD keeps every byte; NULLTERM would drop the last one to place a terminator */
     if ((mt = H5Tcopy(H5T_C_S1)) < 0 || H5Tset_size(mt, size) < 0 ||
+        H5Tset_cset(mt, H5Tget_cset(t)) < 0 ||
         H5Tset_strpad(mt, H5T_STR_NULLPAD) < 0 ||
         (n > 0 && (is_attr ? H5Aread(id, mt, fixed)
                            : H5Dread(id, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, fixed)) < 0)) {

@@ -517,9 +517,16 @@ static void list_add(NameList *l, const char *name) {
 /* Entries of base/sub: the stems of *.toml files (want_dirs 0) or subdirectories (1). */
 static void scan_dir(NameList *l, const char *base, const char *sub, int want_dirs) {
   char dir[PATH_MAX];
-  snprintf(dir, sizeof dir, "%s/%s", base, sub);
-  size_t used = strlen(l->looked);
-  snprintf(l->looked + used, sizeof l->looked - used, "%s%s", used ? ", " : "", dir);
+  if (snprintf(dir, sizeof dir, "%s/%s", base, sub) >= (int)sizeof dir)
+    return;
+  /* The same directory may come from code and from WEAR_DATA_PATH: name it once. */
+  size_t used = strlen(l->looked), dl = strlen(dir);
+  int seen = 0;
+  for (const char *p = l->looked; (p = strstr(p, dir)) != NULL; p += dl)
+    if ((p == l->looked || p[-1] == ' ') && (p[dl] == ',' || p[dl] == '\0'))
+      seen = 1;
+  if (!seen)
+    snprintf(l->looked + used, sizeof l->looked - used, "%s%s", used ? ", " : "", dir);
   DIR *d = opendir(dir);
   if (!d)
     return;
@@ -531,7 +538,8 @@ static void scan_dir(NameList *l, const char *base, const char *sub, int want_di
       continue;
     if (want_dirs) {
       char full[PATH_MAX];
-      snprintf(full, sizeof full, "%s/%s", dir, e->d_name);
+      if (snprintf(full, sizeof full, "%s/%s", dir, e->d_name) >= (int)sizeof full)
+        continue;
       DIR *sd = opendir(full);
       if (!sd)
         continue;
@@ -585,7 +593,7 @@ static void join_names(const NameList *l, const char *want, char *out, size_t n)
       best = i;
     }
   }
-  if (best >= 0 && dist <= 3 && used + 1 < n)
+  if (best >= 0 && dist <= 1 + (int)strlen(want) / 4 && used + 1 < n) /* a typo, not a guess */
     snprintf(out + used, n - used, "; did you mean '%s'?", l->names[best]);
 }
 

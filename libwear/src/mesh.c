@@ -81,7 +81,7 @@ int wear_mesh_set_tets(WearMesh *mesh, int64_t ntets, int nodes_per_tet, const i
     for (int k = 0; k < nodes_per_tet; k++) {
       int64_t v = conn[t * nodes_per_tet + k];
       WEAR_CHECK(ctx, v >= 0 && v < mesh->nnodes, WEAR_ERR_MESH,
-                 "tet %lld node %d = %lld: must be in [0, %lld), the node count",
+                 "tet %lld (position %d): node index %lld is outside [0, %lld)",
                  (long long)t, k, (long long)v, (long long)mesh->nnodes);
     }
   int64_t *copy = NULL;
@@ -111,7 +111,7 @@ int wear_mesh_set_boundary(WearMesh *mesh, int64_t ntris, const int64_t *tris,
     for (int k = 0; k < 3; k++) {
       int64_t v = tris[3 * t + k];
       WEAR_CHECK(ctx, v >= 0 && v < mesh->nnodes, WEAR_ERR_MESH,
-                 "boundary tri %lld node %d = %lld: must be in [0, %lld), the node count",
+                 "boundary tri %lld (position %d): node index %lld is outside [0, %lld)",
                  (long long)t, k, (long long)v, (long long)mesh->nnodes);
     }
     int32_t r = region ? region[t] : 0;
@@ -248,14 +248,14 @@ int wear_mesh_check_indices(const WearMesh *mesh) {
     for (int k = 0; k < mesh->npt; k++) {
       int64_t v = mesh->tets[t * mesh->npt + k];
       WEAR_CHECK(ctx, v >= 0 && v < mesh->nnodes, WEAR_ERR_MESH,
-                 "tet %lld node %d = %lld: must be in [0, %lld), the node count",
+                 "tet %lld (position %d): node index %lld is outside [0, %lld)",
                  (long long)t, k, (long long)v, (long long)mesh->nnodes);
     }
   for (int64_t t = 0; t < mesh->ntris; t++)
     for (int k = 0; k < 3; k++) {
       int64_t v = mesh->tris[3 * t + k];
       WEAR_CHECK(ctx, v >= 0 && v < mesh->nnodes, WEAR_ERR_MESH,
-                 "boundary tri %lld node %d = %lld: must be in [0, %lld), the node count",
+                 "boundary tri %lld (position %d): node index %lld is outside [0, %lld)",
                  (long long)t, k, (long long)v, (long long)mesh->nnodes);
     }
   return WEAR_OK;

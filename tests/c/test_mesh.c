@@ -170,10 +170,12 @@ static void test_set_validation(void) {
   const double xyz[] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
   CHECK_OK(ctx, wear_mesh_set_nodes(m, 4, xyz));
   const int64_t bad[] = {0, 1, 2, 3, 0, 1, 9, 3};
-  CHECK_FAILS(ctx, wear_mesh_set_tets(m, 2, 4, bad), WEAR_ERR_MESH, "tet 1 node 2 = 9");
+  CHECK_FAILS(ctx, wear_mesh_set_tets(m, 2, 4, bad), WEAR_ERR_MESH,
+              "tet 1 (position 2): node index 9 is outside [0, 4)");
   CHECK(wear_mesh_tet_count(m) == 0); /* left unchanged */
   const int64_t neg[] = {0, 1, -1, 3};
-  CHECK_FAILS(ctx, wear_mesh_set_tets(m, 1, 4, neg), WEAR_ERR_MESH, "tet 0 node 2 = -1");
+  CHECK_FAILS(ctx, wear_mesh_set_tets(m, 1, 4, neg), WEAR_ERR_MESH,
+              "tet 0 (position 2): node index -1");
   CHECK_FAILS(ctx, wear_mesh_set_tets(m, 1, 5, bad), WEAR_ERR_RANGE, "nodes_per_tet = 5");
   CHECK_FAILS(ctx, wear_mesh_set_tets(m, -1, 4, bad), WEAR_ERR_RANGE, "ntets = -1");
   CHECK_FAILS(ctx, wear_mesh_set_nodes(m, -2, xyz), WEAR_ERR_RANGE, "nnodes = -2");
@@ -189,19 +191,22 @@ static void test_set_validation(void) {
   CHECK_FAILS(ctx, wear_mesh_set_boundary(m, 1, tri, &reg), WEAR_ERR_KEY, "region = 1");
   const int64_t badtri[] = {0, 4, 2};
   CHECK_FAILS(ctx, wear_mesh_set_boundary(m, 1, badtri, NULL), WEAR_ERR_MESH,
-              "boundary tri 0 node 1 = 4");
+              "boundary tri 0 (position 1): node index 4");
 
   /* A 10-node tet is validated on all 10 indices. */
   const int64_t q10[] = {0, 1, 2, 3, 0, 0, 0, 0, 0, 4};
-  CHECK_FAILS(ctx, wear_mesh_set_tets(m, 1, 10, q10), WEAR_ERR_MESH, "tet 0 node 9 = 4");
+  CHECK_FAILS(ctx, wear_mesh_set_tets(m, 1, 10, q10), WEAR_ERR_MESH,
+              "tet 0 (position 9): node index 4");
 
   /* Shrinking the nodes under existing tets is caught before any reader dereferences them. */
   const int64_t tet[] = {0, 1, 2, 3};
   CHECK_OK(ctx, wear_mesh_set_tets(m, 1, 4, tet));
   CHECK_OK(ctx, wear_mesh_set_nodes(m, 3, xyz));
   double v = 0;
-  CHECK_FAILS(ctx, wear_mesh_volume(m, &v), WEAR_ERR_MESH, "tet 0 node 3 = 3");
-  CHECK_FAILS(ctx, wear_mesh_check(m), WEAR_ERR_MESH, "tet 0 node 3 = 3");
+  CHECK_FAILS(ctx, wear_mesh_volume(m, &v), WEAR_ERR_MESH,
+              "tet 0 (position 3): node index 3 is outside [0, 3)");
+  CHECK_FAILS(ctx, wear_mesh_check(m), WEAR_ERR_MESH,
+              "tet 0 (position 3): node index 3 is outside [0, 3)");
   wear_mesh_destroy(&m);
 }
 

@@ -178,8 +178,9 @@ int32_t *wear_mesh_tri_regions(WearMesh *mesh);   /* ntris */
  * conforming; boundary regions xmin xmax ymin ymax zmin zmax. order 1 or 2. */
 int wear_mesh_box(WearCtx *ctx, const double lo[3], const double hi[3], const int n[3],
                   int order, WearMesh **out);
-/* Cylinder about the z axis from z=0 to z=length: nr rings, nt sectors (>= 3 * nr ... see
- * docs), nz layers; regions side, bottom, top. order 1 or 2. */
+/* Cylinder about the z axis from z=0 to z=length: nr square rings mapped onto circles (the
+ * side is a regular polygon of 8*nr segments with its nodes on the circle), nz layers; regions
+ * side, bottom, top. order 1 or 2. */
 int wear_mesh_cylinder(WearCtx *ctx, double radius, double length, int nr, int nz,
                        int order, WearMesh **out);
 /* Faces used by exactly one tet become the boundary, in region "boundary". */
