@@ -97,6 +97,7 @@ int wear_effect_clock_kind(const WearEffect *e) {
   return e && e->module ? e->module->desc->clock : -1;
 }
 WearCtx *wear_effect_ctx(WearEffect *e) { return e ? ectx(e) : NULL; }
+int wear_effect_restarting(const WearEffect *e) { return e ? e->restarting : 0; }
 
 static const char *type_name(int type) {
   static const char *const names[] = {"real", "integer", "boolean", "string"};

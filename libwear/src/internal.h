@@ -204,6 +204,7 @@ struct WearEffect {
   int created;
   double clock;
   int64_t calls;
+  int restarting; /* set during setup when a checkpoint holds this effect */
 };
 
 typedef struct WearSeries {

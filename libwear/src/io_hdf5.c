@@ -1,10 +1,11 @@
 /* HDF5 files: wear_scene_save, wear_scene_checkpoint, wear_scene_load.
  *
- * Layout ("libwear-1"; all numbers little-endian f64 / i64 / i32 / u8; strings are scalar
- * variable-length UTF-8 attributes):
+ * Layout ("libwear-1", HDF5 1.8 object formats; numbers little-endian f64 / i64 / i32 / u8;
+ * strings fixed-length UTF-8, NUL-terminated):
  *   /mesh/nodes (n,3) tets (ntets,4|10) tris (ntris,3) tri_regions (ntris); attr region_names
  *   /fields/<name> (count,ncomp); attrs unit, location, surface
- *   /particles/<array> (n,ncomp), material (n), id (n); attr next_id
+ *   /particles/<array> (n,ncomp), material (n), id (n), vertices (n) = 0..n-1 for XDMF;
+ *     attr next_id
  *   /surfaces/<name>/nodes, tris, tri_regions; attrs velocity, omega, origin
  *   /series/<name> (nrows,ncols); attr columns
  *   /materials/<name>/<key> (n) f64 with attr unit, or a scalar string dataset; attrs kind,
@@ -14,8 +15,9 @@
  *   /checkpoint/<instance> (nbytes) u8        (checkpoints only)
  * Groups track link creation order so a loaded scene lists things in the order they were saved.
  *
- * Writes go to "<path>.tmp-<pid>", which is flushed, closed, fsynced and renamed onto path; the
- * directory is fsynced after.  A failed write removes the temporary and leaves path untouched.
+ * HDF5 builds the file in memory (core driver); it is written to "<path>.tmp-<pid>", fsynced,
+ * closed and renamed onto path, and the directory is fsynced after.  A failed write removes the
+ * temporary and leaves path untouched.  The XDMF sidecar follows the same way (xdmf.c).
  * HDF5's automatic error printing is switched off around every call here (and restored), and
  * its failures become WEAR_ERR_IO (writing) or WEAR_ERR_FORMAT (reading) naming the file, the
  * object and HDF5's innermost reason. */
@@ -35,7 +37,7 @@
 #define WEAR_FILE_FORMAT "libwear-1"
 /* Sanity caps for counts read from a file (a corrupt count must not drive allocation). */
 #define MAX_CHILDREN 1000000
-#define MAX_STRING (64u << 20)
+#define MAX_STRING (16u << 20)
 /* deflate, the strongest filter HDF5 ships, cannot compress better than about 1032:1. */
 #define MAX_FILTER_RATIO 1100u
 
@@ -51,24 +53,31 @@ int wear_io_name_ok(const char *name) {
   return name && name[0] && !strchr(name, '/') && strcmp(name, ".") != 0;
 }
 
-int wear_io_fsync_dir(const char *path) {
-  char dir[4096];
+/* The directory part of path ("." when there is none); 0 or an errno value. */
+static int dir_of(const char *path, char *dir, size_t size) {
   const char *slash = strrchr(path, '/');
   if (!slash) {
-    wear_strlcpy(dir, ".", sizeof dir);
+    wear_strlcpy(dir, ".", size);
   } else if (slash == path) {
-    wear_strlcpy(dir, "/", sizeof dir);
+    wear_strlcpy(dir, "/", size);
   } else {
     size_t n = (size_t)(slash - path);
-    if (n >= sizeof dir)
+    if (n >= size)
       return ENAMETOOLONG;
     memcpy(dir, path, n);
     dir[n] = '\0';
   }
+  return 0;
+}
+
+int wear_io_fsync_dir(const char *path) {
+  char dir[4096];
+  int err = dir_of(path, dir, sizeof dir);
+  if (err)
+    return err;
   int fd = open(dir, O_RDONLY | O_DIRECTORY);
   if (fd < 0)
     return errno;
-  int err = 0;
   if (fsync(fd) != 0 && errno != EINVAL && errno != ENOTSUP && errno != EROFS)
     err = errno;
   close(fd);
@@ -206,9 +215,12 @@ done:
   return rc;
 }
 
-static hid_t vlen_string_type(void) {
+/* Strings are fixed-length (size = longest + 1, NUL-terminated, UTF-8): variable-length ones
+ * live in HDF5's global heap, whose 1.10 reader can loop forever on a corrupt file. */
+static hid_t string_type(size_t size) {
   hid_t t = H5Tcopy(H5T_C_S1);
-  if (t >= 0 && (H5Tset_size(t, H5T_VARIABLE) < 0 || H5Tset_cset(t, H5T_CSET_UTF8) < 0))
+  if (t >= 0 && (H5Tset_size(t, size) < 0 || H5Tset_strpad(t, H5T_STR_NULLTERM) < 0 ||
+                 H5Tset_cset(t, H5T_CSET_UTF8) < 0))
     h5close(&t);
   return t;
 }
@@ -236,22 +248,31 @@ done:
 
 static int write_attr_string(Io *io, hid_t obj, const char *name, const char *value,
                              const char *objpath) {
-  hid_t t = vlen_string_type();
+  const char *v = value ? value : "";
+  hid_t t = string_type(strlen(v) + 1);
   if (t < 0)
     return H5_ERR(io, WEAR_ERR_IO, "cannot make a string type for", objpath);
-  const char *v = value ? value : "";
-  int rc = write_attr(io, obj, name, objpath, t, t, 1, 1, &v);
+  int rc = write_attr(io, obj, name, objpath, t, t, 1, 1, v);
   h5close(&t);
   return rc;
 }
 
 static int write_attr_strings(Io *io, hid_t obj, const char *name, int n,
                               const char *const *values, const char *objpath) {
-  hid_t t = vlen_string_type();
-  if (t < 0)
-    return H5_ERR(io, WEAR_ERR_IO, "cannot make a string type for", objpath);
-  int rc = write_attr(io, obj, name, objpath, t, t, (hsize_t)n, 0, values);
+  size_t size = 1;
+  for (int i = 0; i < n; i++)
+    if (strlen(values[i]) + 1 > size)
+      size = strlen(values[i]) + 1;
+  char *buf = wear_calloc(n > 0 ? (size_t)n : 1, size);
+  if (!buf)
+    return WEAR_ERROR(io->ctx, WEAR_ERR_MEMORY, "'%s': no memory for %d strings", io->path, n);
+  for (int i = 0; i < n; i++)
+    memcpy(buf + (size_t)i * size, values[i], strlen(values[i]));
+  hid_t t = string_type(size);
+  int rc = t < 0 ? H5_ERR(io, WEAR_ERR_IO, "cannot make a string type for", objpath)
+                 : write_attr(io, obj, name, objpath, t, t, (hsize_t)n, 0, buf);
   h5close(&t);
+  free(buf);
   return rc;
 }
 
@@ -347,6 +368,18 @@ static int write_particles(Io *io, WearParticles *p) {
                        p->id, NULL);
   if (!rc)
     rc = write_attr_i64(io, g, "next_id", p->next_id, "/particles");
+  /* 0..n-1: the XDMF Polyvertex topology needs explicit connectivity (ParaView's Xdmf3 reader
+   * makes no cells without it); the loader ignores it */
+  int64_t *vert = n > 0 ? malloc((size_t)n * sizeof *vert) : NULL;
+  if (!rc && n > 0 && !vert)
+    rc = WEAR_ERROR(io->ctx, WEAR_ERR_MEMORY, "'%s': no memory for %lld particle indices",
+                    io->path, (long long)n);
+  for (hsize_t i = 0; !rc && i < n; i++)
+    vert[i] = (int64_t)i;
+  if (!rc)
+    rc = write_dataset(io, g, "vertices", "/particles/vertices", H5T_STD_I64LE,
+                       H5T_NATIVE_INT64, 1, &n, vert, NULL);
+  free(vert);
   h5close(&g);
   return rc;
 }
@@ -430,14 +463,14 @@ static int write_materials(Io *io, WearScene *scene) {
         /* a string property is a scalar string dataset: as an attribute it could clash with
          * the group's own attributes (kind, source) */
         const char *text = pr->text ? pr->text : "";
-        if ((st = vlen_string_type()) < 0) {
+        if ((st = string_type(strlen(text) + 1)) < 0) {
           rc = H5_ERR(io, WEAR_ERR_IO, "cannot make a string type for", obj);
           break;
         }
         hid_t space = H5Screate(H5S_SCALAR);
         if (space < 0 ||
             (d = H5Dcreate2(mg, pr->key, st, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT)) < 0 ||
-            H5Dwrite(d, st, H5S_ALL, H5S_ALL, H5P_DEFAULT, &text) < 0)
+            H5Dwrite(d, st, H5S_ALL, H5S_ALL, H5P_DEFAULT, text) < 0)
           rc = H5_ERR(io, WEAR_ERR_IO, "cannot write", obj);
         h5close(&space);
         h5close(&d);
@@ -578,8 +611,11 @@ static int build_image(Io *io, const char *label, WearScene *scene, int checkpoi
   int rc = WEAR_OK;
   *image = NULL;
   *size = 0;
+  /* HDF5 1.8 object formats: checksummed metadata, and attributes over 64 kB (a long scene
+   * text) in dense storage */
   hid_t fapl = strong_fapl();
-  if (fapl < 0 || H5Pset_fapl_core(fapl, (size_t)1 << 20, 0) < 0) {
+  if (fapl < 0 || H5Pset_fapl_core(fapl, (size_t)1 << 20, 0) < 0 ||
+      H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_V18) < 0) {
     rc = H5_ERR(io, WEAR_ERR_IO, "cannot prepare to write the file", "");
     h5close(&fapl);
     return rc;
@@ -639,13 +675,18 @@ static int save_file(WearScene *scene, const char *path, int checkpoint) {
   WEAR_CHECK(ctx, tmp, WEAR_ERR_MEMORY, "no memory for a path");
   snprintf(tmp, len, "%s.tmp-%ld", path, (long)getpid());
 
-  /* the temporary first: a missing or read-only directory fails before any work */
-  int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
-  if (fd < 0) {
-    int rc = WEAR_ERROR(ctx, WEAR_ERR_IO, "cannot save '%s': cannot create '%s': %s", path, tmp,
-                        strerror(errno));
+  /* a missing directory fails before any work */
+  char dir[4096];
+  struct stat st;
+  int err = dir_of(path, dir, sizeof dir);
+  if (!err && stat(dir, &st) != 0)
+    err = errno;
+  else if (!err && !S_ISDIR(st.st_mode))
+    err = ENOTDIR;
+  if (err) {
     free(tmp);
-    return rc;
+    return WEAR_ERROR(ctx, WEAR_ERR_IO, "cannot save '%s': directory '%s': %s", path, dir,
+                      strerror(err));
   }
   Quiet q;
   quiet_begin(&q);
@@ -654,8 +695,20 @@ static int save_file(WearScene *scene, const char *path, int checkpoint) {
   size_t size = 0;
   int rc = build_image(&io, tmp, scene, checkpoint, &image, &size);
   quiet_end(&q);
-  int err = 0;
-  if (!rc && (err = write_fully(fd, image, size)) != 0)
+  if (rc) {
+    free(tmp);
+    return rc;
+  }
+  /* the temporary only now, so it exists only while bytes go to disk */
+  int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd < 0) {
+    rc = WEAR_ERROR(ctx, WEAR_ERR_IO, "cannot save '%s': cannot create '%s': %s", path, tmp,
+                    strerror(errno));
+    free(image);
+    free(tmp);
+    return rc;
+  }
+  if ((err = write_fully(fd, image, size)) != 0)
     rc = WEAR_ERROR(ctx, WEAR_ERR_IO, "cannot save '%s': writing '%s' failed: %s", path, tmp,
                     strerror(err));
   if (!rc && fsync(fd) != 0)
@@ -940,29 +993,12 @@ static int read_strings(Io *io, hid_t id, int is_attr, const char *obj, char ***
     goto done;
   }
   if (var) {
-    char **raw = n > 0 ? wear_calloc((size_t)n, sizeof *raw) : NULL;
-    if (n > 0 && !raw) {
-      rc = WEAR_ERROR(io->ctx, WEAR_ERR_MEMORY, "'%s': no memory", io->path);
-      goto done;
-    }
-    if ((mt = H5Tcopy(H5T_C_S1)) < 0 || H5Tset_size(mt, H5T_VARIABLE) < 0 ||
-        H5Tset_cset(mt, H5Tget_cset(t)) < 0 ||
-        (n > 0 && (is_attr ? H5Aread(id, mt, raw)
-                           : H5Dread(id, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, raw)) < 0)) {
-      rc = H5_ERR(io, WEAR_ERR_FORMAT, "cannot read", obj);
-      free(raw);
-      goto done;
-    }
-    for (hssize_t i = 0; i < n; i++) {
-      if (!rc && !(vals[i] = wear_strdup(raw[i] ? raw[i] : "")))
-        rc = WEAR_ERROR(io->ctx, WEAR_ERR_MEMORY, "'%s': no memory", io->path);
-      if (raw[i])
-        H5free_memory(raw[i]);
-    }
-    free(raw);
-    if (rc)
-      goto done;
-  } else {
+    rc = WEAR_ERROR(io->ctx, WEAR_ERR_FORMAT,
+                    "'%s': %s is a variable-length string; libwear files hold fixed-length ones",
+                    io->path, obj);
+    goto done;
+  }
+  {
     size_t size = H5Tget_size(t);
     if (size == 0 || size > MAX_STRING || (n > 0 && size > MAX_STRING / (size_t)n)) {
       rc = WEAR_ERROR(io->ctx, WEAR_ERR_FORMAT, "'%s': %s has strings of %zu bytes", io->path,

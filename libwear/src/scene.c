@@ -639,6 +639,13 @@ static void note_plugin(WearScene *s, const char *name) {
            name);
 }
 
+static int has_pending(const WearScene *s, const WearEffect *e) {
+  for (int i = 0; i < s->npending; i++)
+    if (!strcmp(s->pending_names[i], e->instance))
+      return 1;
+  return 0;
+}
+
 static int apply_pending(WearScene *s, WearEffect *e) {
   for (int i = 0; i < s->npending; i++) {
     if (strcmp(s->pending_names[i], e->instance))
@@ -691,9 +698,13 @@ int wear_scene_setup(WearScene *scene) {
         return rc;
       e->created = 1;
     }
-    if (d->setup)
-      WEAR_CALL(d->setup(e, e->state, scene));
-    WEAR_CALL(apply_pending(scene, e));
+    e->restarting = has_pending(scene, e);
+    int rc = d->setup ? d->setup(e, e->state, scene) : WEAR_OK;
+    if (rc == WEAR_OK)
+      rc = apply_pending(scene, e);
+    e->restarting = 0;
+    if (rc != WEAR_OK)
+      return rc;
   }
   scene->is_setup = 1;
   wear_log(ctx, WEAR_LOG_INFO, "scene set up: %d effect(s), plugins %s", scene->neffects,

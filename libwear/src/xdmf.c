@@ -149,9 +149,11 @@ static void write_particle_grid(Xdmf *x, WearScene *scene) {
   if (p->n <= 0)
     return;
   fputs("    <Grid Name=\"particles\" GridType=\"Uniform\">\n", f);
-  /* Polyvertex without connectivity: one vertex per point, in order */
+  /* one vertex cell per particle (/particles/vertices is 0..n-1) */
   fprintf(f, "      <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%" PRId64
-             "\" NodesPerElement=\"1\"/>\n", p->n);
+             "\" NodesPerElement=\"1\">\n", p->n);
+  data_item(x, "        ", "/particles", NULL, "vertices", p->n, 0, "Int", 8);
+  fputs("      </Topology>\n", f);
   fputs("      <Geometry GeometryType=\"XYZ\">\n", f);
   data_item(x, "        ", "/particles", NULL, wear_particle_array_name(WEAR_P_POSITION), p->n,
             3, "Float", 8);

@@ -39,6 +39,9 @@ static int fill_setup(WearEffect *e, void *state, WearScene *scene) {
                              "gradient = '%s': expected three finite numbers 'gx,gy,gz' in "
                              "field unit/m",
                              wear_effect_string(e, "gradient"));
+  /* a checkpoint restored the field with its later values: keep them */
+  if (wear_effect_restarting(e))
+    return WEAR_OK;
   int loc;
   wear_location_from_name(wear_effect_string(e, "location"), &loc);
   WearMesh *mesh = wear_scene_mesh(scene);

@@ -60,6 +60,9 @@ const char *wear_effect_string(const WearEffect *e, const char *key);
 /* 1 when the scene set the key explicitly. */
 int wear_effect_is_set(const WearEffect *e, const char *key);
 WearCtx *wear_effect_ctx(WearEffect *e);
+/* 1 while a scene loaded from a checkpoint is being set up: the fields were restored from the
+ * file and restore() follows setup(), so setup must not re-initialise them. */
+int wear_effect_restarting(const WearEffect *e);
 
 /* Record an error in the context, prefixed with the effect instance; returns status. */
 int wear_effect_error(WearEffect *e, int status, const char *fmt, ...)
