@@ -34,9 +34,11 @@ endif
 # Where things go.  In a wheel everything lives inside the pywear package so that the
 # library, its plugins and its data travel together ($ORIGIN rpaths, no system paths).
 py_mod = import('python')
-py = py_mod.find_installation('python3', required: get_option('python'))
+# The Python that runs meson (the .venv's, from tools/setup.sh): a name looked up on PATH would
+# change with whoever regenerates the build.
+py = py_mod.find_installation(required: get_option('python'))
 if wheel
-  pkg_dir = py.get_install_dir() / 'pywear'
+  pkg_dir = py.get_install_dir(pure: false) / 'pywear'
   lib_install_dir = pkg_dir
   plugin_install_dir = pkg_dir / 'plugins'
   data_install_dir = pkg_dir / 'data'

@@ -35,11 +35,13 @@ wear_sources = files(
   'src/xdmf.c',
 )
 
+# A wheel cannot hold the libwear.so.0 symlink chain: no soname version there.
+wear_version_kw = wheel ? {} : {'version': meson.project_version()}
 libwear = shared_library('wear', wear_sources, config_h,
   include_directories: [wear_inc, include_directories('src')],
   dependencies: [m_dep, dl_dep, hdf5_dep],
   gnu_symbol_visibility: 'default',
-  version: meson.project_version(),
+  kwargs: wear_version_kw,
   install: true,
   install_dir: lib_install_dir,
   install_rpath: wheel ? '$ORIGIN' : '')

@@ -3,6 +3,7 @@
     pywear run SCENE.toml [-o OUT.h5] [--steps N] [--no-progress]
     pywear plugins
     pywear show OUT.h5
+    (-v / -vv before the subcommand: the library's info / debug log messages on stderr)
 
 Exit status: 0 on success, 2 with the error message on stderr for any libwear error (a bad
 scene file, a parameter out of range, a plugin not built, ...), 130 when interrupted.
@@ -30,6 +31,9 @@ def _cmd_run(args):
         out = args.output or scene.meta.get("output")
         if not out:
             return _error(f"{args.scene}: no output file: give -o OUT.h5 or [scene] output")
+        parent = os.path.dirname(os.path.abspath(out))
+        if not os.path.isdir(parent):
+            return _error(f"output directory {parent} does not exist")
         scene.setup()
         taken = scene.run(steps, progress=not args.no_progress)
         scene.save(out)
@@ -122,6 +126,8 @@ def _cmd_show(args):
 def _parser():
     import pywear
     parser = argparse.ArgumentParser(prog="pywear", description="libwear from the command line")
+    parser.add_argument("-v", "--verbose", action="count", default=0,
+                        help="show the library's log messages (-v info, -vv debug)")
     parser.add_argument("--version", action="version",
                         version=f"pywear {pywear.__version__} (libwear {pywear.library_version})")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -145,6 +151,10 @@ def main(argv=None):
     except ImportError as exc:
         return _error(str(exc))
     args = _parser().parse_args(argv)
+    import logging
+    level = {0: logging.WARNING, 1: logging.INFO}.get(args.verbose, logging.DEBUG)
+    logging.basicConfig(format="pywear: %(levelname)s: %(message)s", level=level)
+    logging.getLogger("pywear").setLevel(level)
     if getattr(args, "steps", None) is not None and args.steps < 0:
         return _error(f"--steps {args.steps}: must be >= 0")
     try:
@@ -154,6 +164,10 @@ def main(argv=None):
     except KeyboardInterrupt:
         print("pywear: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # `pywear plugins | head`
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 0
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -118,6 +118,11 @@ class GuardedArray(np.ndarray):
     def __len__(self):
         return super().__len__()
 
+    @property
+    def flat(self):
+        self._check()
+        return self.view(np.ndarray).flat
+
     def __contains__(self, value):
         self._check()
         return super().__contains__(value)
@@ -237,12 +242,11 @@ def _wrap_method(name):
 
 
 # ndarray methods implemented in C that read or write the memory without going through
-# __getitem__ or a ufunc.
+# __getitem__ or a ufunc (sum, mean, max, ... are ufunc reductions: __array_ufunc__ checks).
 for _name in ("fill", "sort", "argsort", "partition", "argpartition", "searchsorted",
               "nonzero", "tofile", "dump", "dumps", "byteswap", "put", "take", "choose",
               "compress", "repeat", "diagonal", "trace", "dot", "clip", "round", "cumsum",
-              "cumprod", "flatten", "ravel", "argmax", "argmin", "max", "min", "sum", "prod",
-              "mean", "std", "var", "all", "any"):
+              "cumprod", "flatten", "argmax", "argmin"):
     if hasattr(np.ndarray, _name):
         setattr(GuardedArray, _name, _wrap_method(_name))
 del _name
@@ -280,7 +284,7 @@ class FieldGuard:
     generation and count are the ones the view was made for."""
 
     __slots__ = ("scene", "name", "ptr", "generation", "count", "unit", "location", "root",
-                 "_out")
+                 "_out", "_cname")
 
     def __init__(self, scene, name, ptr):
         self.scene = scene          # keeps the Scene (and so its memory) alive
@@ -292,13 +296,14 @@ class FieldGuard:
         self.location = ffi.string(lib.wear_location_name(lib.wear_field_location(ptr))).decode()
         self.root = None
         self._out = ffi.new("WearField **")
+        self._cname = name.encode("utf-8")
 
     def stale_reason(self):
         sptr = self.scene._ptr_or_none()
         if sptr is None:
             return "the scene was closed"
         ctx = lib.wear_scene_ctx(sptr)
-        status = lib.wear_scene_field(sptr, self.name.encode("utf-8"), self._out)
+        status = lib.wear_scene_field(sptr, self._cname, self._out)
         if status != lib.WEAR_OK or self._out[0] != self.ptr:
             lib.wear_ctx_clear_error(ctx)
             return "the field was removed from the scene"

@@ -31,7 +31,7 @@ pywear_ext = py.extension_module('_wear_cffi', pywear_cffi_c,
   subdir: 'pywear',
   install_rpath: wheel ? '$ORIGIN' : get_option('prefix') / get_option('libdir'))
 
-py.install_sources(pywear_py_files, subdir: 'pywear')
+py.install_sources(pywear_py_files, subdir: 'pywear', pure: false)
 
 pywear_py_copies = []
 foreach f : pywear_py_files

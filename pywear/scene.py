@@ -63,6 +63,18 @@ def _param_text(value):
     return ",".join(parts)
 
 
+def _meta_from_text(text):
+    """The [scene] table of a stored scene file ({} when the text is not one)."""
+    import tomllib
+    try:
+        table = tomllib.loads(text).get("scene", {})
+    except (tomllib.TOMLDecodeError, RecursionError):
+        return {}
+    if not isinstance(table, dict):
+        return {}
+    return {k: v for k, v in table.items() if k in ("name", "steps", "output")}
+
+
 class Effect:
     """One effect of a scene: an instance of a plugin with its parameters and clock."""
 
@@ -228,6 +240,7 @@ class Scene:
             _check(ctx, status)
         scene = cls(_ptr=out[0], _ctx=ctx)
         scene.source = str(path)
+        scene.meta = _meta_from_text(scene.text)
         return scene
 
     def save(self, path):

@@ -62,9 +62,9 @@ def _closest(key, known):
     return match[0] if match else None
 
 
-def _unknown(origin, what, key, known):
+def _unknown(origin, what, key, known, where=""):
     hint = _closest(key, known)
-    text = f"{origin}: unknown {what} {key!r}"
+    text = f"{origin}: unknown {what} {key!r}{where}"
     if hint is not None:
         text += f" (did you mean {hint!r}?"
         text += f" known: {', '.join(known)})"
@@ -123,16 +123,16 @@ class _Reader:
             return [self.integer(v, where, minimum=1) for v in value]
         return [self.number(v, where) for v in value]
 
-    def keys(self, table, known, what):
+    def keys(self, table, known, where):
         for key in table:
             if key not in known:
-                raise _unknown(self.origin, what, key, known)
+                raise _unknown(self.origin, "key", key, known, where)
 
     # ---- sections ----------------------------------------------------------------------------
     def scene_meta(self, data):
         meta = {}
         table = self.table(data.get("scene", {}), "[scene]")
-        self.keys(table, SCENE_KEYS, "key in [scene]")
+        self.keys(table, SCENE_KEYS, " in [scene]")
         if "name" in table:
             meta["name"] = self.string(table["name"], "[scene] name")
         if "steps" in table:
@@ -148,7 +148,7 @@ class _Reader:
         kind = self.string(table["kind"], "[mesh] kind")
         if kind not in MESH_KEYS:
             raise _unknown(self.origin, "mesh kind", kind, list(MESH_KEYS))
-        self.keys(table, MESH_KEYS[kind], f"key in [mesh] (kind = {kind!r})")
+        self.keys(table, MESH_KEYS[kind], f" in [mesh] (kind = {kind!r})")
         for key in _MESH_REQUIRED[kind]:
             if key not in table:
                 raise self.fail("[mesh]", f"kind = {kind!r} needs {key!r}")
@@ -202,7 +202,7 @@ class _Reader:
         table = self.table(table, "[materials]")
         for kind, names in table.items():
             if kind not in KINDS:
-                raise _unknown(self.origin, "material kind in [materials]", kind, KINDS)
+                raise _unknown(self.origin, "material kind", kind, KINDS, " in [materials]")
             if isinstance(names, str):
                 names = [names]
             if not isinstance(names, list):

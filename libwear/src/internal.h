@@ -171,8 +171,8 @@ int wear_material_copy(const WearMaterial *src, WearMaterial **out);
 int wear_material_set_string(WearMaterial *m, const char *key, const char *value);
 
 /* ---- TOML subset reader (materials; scenes are read by pywear) -----------------------------
- * Tables [a.b], key = number | "string" | true/false | [numbers], comments, and
- * key.unit = "..." companions.  Calls back once per scalar or array with the full dotted key. */
+ * Tables [a.b], key = number | "string" | true/false | [numbers], comments.  Calls back once
+ * per scalar or array with the full dotted key (units are a [units] table: data/README.md). */
 typedef int (*WearTomlFn)(void *user, const char *key, int n, const double *values,
                           const char *text);
 int wear_toml_parse(WearCtx *ctx, const char *text, const char *origin, WearTomlFn fn,

@@ -1,7 +1,8 @@
 /* HDF5 files: wear_scene_save, wear_scene_checkpoint, wear_scene_load.
  *
- * Layout ("libwear-1", HDF5 1.8 object formats; numbers little-endian f64 / i64 / i32 / u8;
- * strings fixed-length UTF-8, NUL-terminated):
+ * Layout ("libwear-1"; numbers little-endian f64 / i64 / i32 / u8; strings fixed-length UTF-8,
+ * NUL-terminated; a text attribute longer than TEXT_ATTR_MAX is a string dataset of the same
+ * name in the group instead):
  *   /mesh/nodes (n,3) tets (ntets,4|10) tris (ntris,3) tri_regions (ntris); attr region_names
  *   /fields/<name> (count,ncomp); attrs unit, location, surface
  *   /particles/<array> (n,ncomp), material (n), id (n), vertices (n) = 0..n-1 for XDMF;
@@ -276,6 +277,29 @@ static int write_attr_strings(Io *io, hid_t obj, const char *name, int n,
   return rc;
 }
 
+/* Attributes live in the object header, at most 64 kB in this file format: a longer text (a
+ * big scene file, long parameters) becomes a string dataset of the same name in the group. */
+#define TEXT_ATTR_MAX 60000
+static int write_group_text(Io *io, hid_t group, const char *name, const char *value,
+                            const char *objpath) {
+  const char *v = value ? value : "";
+  size_t len = strlen(v);
+  if (len < TEXT_ATTR_MAX)
+    return write_attr_string(io, group, name, v, objpath);
+  int rc = WEAR_OK;
+  char obj[256];
+  snprintf(obj, sizeof obj, "%s/%s", objpath, name);
+  hid_t t = string_type(len + 1), space = H5Screate(H5S_SCALAR), d = -1;
+  if (t < 0 || space < 0 ||
+      (d = H5Dcreate2(group, name, t, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT)) < 0 ||
+      H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) < 0)
+    rc = H5_ERR(io, WEAR_ERR_IO, "cannot write", obj);
+  h5close(&d);
+  h5close(&space);
+  h5close(&t);
+  return rc;
+}
+
 static int write_attr_f64(Io *io, hid_t obj, const char *name, int n, const double *v,
                           const char *objpath) {
   return write_attr(io, obj, name, objpath, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, (hsize_t)n,
@@ -491,7 +515,7 @@ static int write_meta(Io *io, WearScene *scene, int checkpoint) {
   snprintf(ver, sizeof ver, "%u.%u.%u", maj, min, rel);
   int rc = make_group(io, io->file, "meta", "/meta", &g);
   if (!rc)
-    rc = write_attr_string(io, g, "scene_text", scene->text ? scene->text : "", "/meta");
+    rc = write_group_text(io, g, "scene_text", scene->text ? scene->text : "", "/meta");
   if (!rc)
     rc = write_attr_string(io, g, "wear_version", wear_version_string(), "/meta");
   if (!rc)
@@ -517,7 +541,7 @@ static int write_meta(Io *io, WearScene *scene, int checkpoint) {
     if (!rc)
       rc = write_attr_string(io, ei, "plugin", e->plugin, obj);
     if (!rc)
-      rc = write_attr_string(io, ei, "params", params ? params : "", obj);
+      rc = write_group_text(io, ei, "params", params ? params : "", obj);
     if (!rc)
       rc = write_attr_f64(io, ei, "clock", 1, &e->clock, obj);
     if (!rc)
@@ -611,11 +635,10 @@ static int build_image(Io *io, const char *label, WearScene *scene, int checkpoi
   int rc = WEAR_OK;
   *image = NULL;
   *size = 0;
-  /* HDF5 1.8 object formats: checksummed metadata, and attributes over 64 kB (a long scene
-   * text) in dense storage */
+  /* the earliest file format on purpose: H5Fget_file_image in HDF5 1.10 leaves a version 2
+   * superblock (H5F_LIBVER_V18 and later) with a wrong checksum */
   hid_t fapl = strong_fapl();
-  if (fapl < 0 || H5Pset_fapl_core(fapl, (size_t)1 << 20, 0) < 0 ||
-      H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_V18) < 0) {
+  if (fapl < 0 || H5Pset_fapl_core(fapl, (size_t)1 << 20, 0) < 0) {
     rc = H5_ERR(io, WEAR_ERR_IO, "cannot prepare to write the file", "");
     h5close(&fapl);
     return rc;
@@ -1077,6 +1100,29 @@ static int read_attr_string(Io *io, hid_t obj, const char *name, const char *obj
   snprintf(what, sizeof what, "%s attribute '%s'", objpath, name);
   int rc = read_strings(io, a, 1, what, NULL, NULL, out);
   h5close(&a);
+  return rc;
+}
+
+/* Text written by write_group_text: an attribute, or a string dataset when it was long. */
+static int read_group_text(Io *io, hid_t group, const char *name, const char *objpath,
+                           char **out) {
+  htri_t a = H5Aexists(group, name);
+  int exists = 0;
+  *out = NULL;
+  if (a < 0)
+    return H5_ERR(io, WEAR_ERR_FORMAT, "cannot look up attributes of", objpath);
+  if (a > 0)
+    return read_attr_string(io, group, name, objpath, 1, out);
+  char obj[256];
+  snprintf(obj, sizeof obj, "%s/%s", objpath, name);
+  WEAR_CALL(link_exists(io, group, name, obj, &exists));
+  if (!exists)
+    return read_attr_string(io, group, name, objpath, 0, out); /* optional: "" */
+  hid_t d = H5Dopen2(group, name, H5P_DEFAULT);
+  if (d < 0)
+    return H5_ERR(io, WEAR_ERR_FORMAT, "cannot open the dataset", obj);
+  int rc = read_strings(io, d, 0, obj, NULL, NULL, out);
+  h5close(&d);
   return rc;
 }
 
@@ -1615,7 +1661,7 @@ static int read_effects(Io *io, WearScene *scene, hid_t meta, int checkpoint) {
     if (!rc)
       rc = read_attr_string(io, ei, "plugin", obj, 1, &plugin);
     if (!rc)
-      rc = read_attr_string(io, ei, "params", obj, 0, &params);
+      rc = read_group_text(io, ei, "params", obj, &params);
     if (!rc)
       rc = read_attr_numbers(io, ei, "clock", obj, 0, H5T_FLOAT, H5T_NATIVE_DOUBLE, 1, &clock);
     if (!rc)
@@ -1694,7 +1740,7 @@ static int read_meta_header(Io *io, hid_t *meta, int *checkpoint) {
 static int read_all(Io *io, WearScene *scene, hid_t meta, int checkpoint) {
   char *text = NULL;
   int64_t steps = 0;
-  int rc = read_attr_string(io, meta, "scene_text", "/meta", 0, &text);
+  int rc = read_group_text(io, meta, "scene_text", "/meta", &text);
   if (!rc && text[0])
     rc = wear_scene_set_text(scene, text);
   free(text);

@@ -53,7 +53,7 @@ int wear_material_create(WearCtx *ctx, const char *name, const char *kind, WearM
   *out = NULL;
   WEAR_CALL(check_name(ctx, "name", name));
   WEAR_CALL(check_name(ctx, "kind", kind));
-  WearMaterial *m;
+  WearMaterial *m = NULL;
   WEAR_CALL(material_new(ctx, &m));
   wear_strlcpy(m->name, name, sizeof m->name);
   wear_strlcpy(m->kind, kind, sizeof m->kind);
@@ -79,7 +79,7 @@ int wear_material_copy(const WearMaterial *src, WearMaterial **out) {
     return src ? WEAR_ERROR(src->ctx, WEAR_ERR_ARGUMENT, "material_copy: out is NULL")
                : WEAR_ERR_ARGUMENT;
   *out = NULL;
-  WearMaterial *m;
+  WearMaterial *m = NULL;
   WEAR_CALL(material_new(src->ctx, &m));
   memcpy(m->name, src->name, sizeof m->name);
   memcpy(m->kind, src->kind, sizeof m->kind);
@@ -463,7 +463,7 @@ int wear_material_load(WearCtx *ctx, const char *path, WearMaterial **out) {
   WEAR_CHECK(ctx, path && *path, WEAR_ERR_ARGUMENT, "material_load: empty path");
   char *text = NULL;
   WEAR_CALL(read_file(ctx, path, &text));
-  WearMaterial *m;
+  WearMaterial *m = NULL;
   int rc = material_new(ctx, &m);
   if (rc != WEAR_OK) {
     free(text);
@@ -632,7 +632,7 @@ int wear_material_find(WearCtx *ctx, const char *kind, const char *name, WearMat
   snprintf(rel, sizeof rel, "materials/%s/%s.toml", kind, name);
   if (wear_ctx_find_data(ctx, rel, path, sizeof path) != WEAR_OK)
     return not_found(ctx, kind, name);
-  WearMaterial *m;
+  WearMaterial *m = NULL;
   WEAR_CALL(wear_material_load(ctx, path, &m));
   if (strcmp(m->kind, kind) || strcmp(m->name, name)) {
     int rc = WEAR_ERROR(ctx, WEAR_ERR_FORMAT,

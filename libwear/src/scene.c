@@ -139,12 +139,26 @@ int wear_scene_entity_count(WearScene *s, int location, const char *surface, int
   }
 }
 
+/* Particles and surfaces change size without the scene's knowledge (wear_particles_add): a
+ * field on them is brought to the current count whenever it is looked up. */
+static int sync_field(WearScene *s, WearField *f) {
+  if (f->location != WEAR_LOC_PARTICLE && f->location != WEAR_LOC_SURFACE)
+    return WEAR_OK;
+  int64_t count;
+  WEAR_CALL(wear_scene_entity_count(s, f->location, f->surface, &count));
+  if (count != f->count)
+    WEAR_CHECK(s->ctx, wear_field_resize(f, count) == WEAR_OK, WEAR_ERR_MEMORY,
+               "out of memory resizing field '%s'", f->name);
+  return WEAR_OK;
+}
+
 int wear_scene_field(WearScene *scene, const char *name, WearField **out) {
   if (!scene || !out)
     return WEAR_ERR_ARGUMENT;
   *out = NULL;
   for (int i = 0; name && i < scene->nfields; i++)
     if (!strcmp(scene->fields[i]->name, name)) {
+      WEAR_CALL(sync_field(scene, scene->fields[i]));
       *out = scene->fields[i];
       return WEAR_OK;
     }
@@ -173,6 +187,9 @@ int wear_scene_add_field(WearScene *scene, const char *name, const char *unit, i
   WEAR_CHECK(ctx, name && *name && strlen(name) < WEAR_NAME_MAX && !strchr(name, '/'),
              WEAR_ERR_ARGUMENT, "field name '%s': 1 to %d characters, no '/'",
              name ? name : "(null)", WEAR_NAME_MAX - 1);
+  WEAR_CHECK(ctx, !unit || strlen(unit) < sizeof((WearField *)0)->unit, WEAR_ERR_ARGUMENT,
+             "field '%s': unit '%s' longer than %zu characters", name, unit,
+             sizeof((WearField *)0)->unit - 1);
   WEAR_CHECK(ctx, ncomp >= 1 && ncomp <= 64, WEAR_ERR_RANGE,
              "field '%s': ncomp = %d components: must be in [1, 64]", name, ncomp);
   int64_t count;
@@ -230,7 +247,9 @@ int wear_scene_remove_field(WearScene *scene, const char *name) {
 
 int wear_scene_field_count(const WearScene *s) { return s ? s->nfields : 0; }
 WearField *wear_scene_field_at(WearScene *s, int i) {
-  return s && i >= 0 && i < s->nfields ? s->fields[i] : NULL;
+  if (!s || i < 0 || i >= s->nfields || sync_field(s, s->fields[i]) != WEAR_OK)
+    return NULL;
+  return s->fields[i];
 }
 
 static int resize_where(WearScene *s, int (*match)(const WearField *)) {
@@ -264,8 +283,9 @@ int wear_scene_resize_particle_fields(WearScene *s) {
 
 /* ---- mesh, particles, surfaces, materials ----------------------------------------------------- */
 int wear_scene_set_mesh(WearScene *scene, WearMesh **mesh) {
-  if (!scene || !mesh || !*mesh)
+  if (!scene)
     return WEAR_ERR_ARGUMENT;
+  WEAR_CHECK(scene->ctx, mesh && *mesh, WEAR_ERR_ARGUMENT, "set_mesh: no mesh given (NULL)");
   WEAR_CHECK(scene->ctx, (*mesh)->ctx == scene->ctx, WEAR_ERR_ARGUMENT,
              "the mesh belongs to another context");
   WearMesh *old = scene->mesh;

@@ -7,7 +7,6 @@
  * redefined tables, unterminated strings, garbage after a value) is WEAR_ERR_FORMAT with
  * "origin:line:column: what".  The input is untrusted (it is fuzzed): every read is bounds
  * checked, nothing recurses, keys and arrays have fixed limits. */
-#include <errno.h>
 #include <locale.h>
 #include <math.h>
 #include <stdint.h>
@@ -577,8 +576,8 @@ static int read_number(Toml *t, double *out) {
     return toml_error(t, start, "'%s': %s", tok, bad);
   clean[cl] = '\0';
 
+  /* Underflow (ERANGE with a tiny result) is accepted; only overflow to inf loses the value. */
   locale_t old = t->cloc ? uselocale(t->cloc) : (locale_t)0;
-  errno = 0;
   char *end = NULL;
   double v = strtod(clean, &end);
   if (old)

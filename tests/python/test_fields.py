@@ -125,10 +125,6 @@ def test_particles_views():
     assert len(p) == 2 and p.position[0, 2] == 0.5
 
 
-@pytest.mark.xfail(strict=True, reason="libwear resizes particle fields only after an effect's "
-                   "step (wear_scene_resize_particle_fields in scene.c), not when "
-                   "wear_particles_add changes the count; wear.h says the field generation "
-                   "changes when particles grow")
 def test_particle_field_follows_count():
     scene = pywear.Scene()
     scene.particles.add(np.zeros((4, 3)), 1e-3)

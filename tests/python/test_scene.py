@@ -2,8 +2,6 @@
 save/load/checkpoint, logging."""
 
 import logging
-import math
-import os
 import subprocess
 import sys
 
@@ -217,10 +215,8 @@ def test_checkpoint_resume_equals_straight_run(tmp_path):
         assert np.asarray(b.field("temperature")).tobytes() == straight.tobytes()
 
 
-@pytest.mark.xfail(strict=True, reason="plugins/fill/fill.c refills the field in its setup "
-                   "also when the scene was restored from a checkpoint, so the resumed run "
-                   "restarts from 1123.15 K (needs a core/plugin fix)")
 def test_checkpoint_resume_with_fill(tmp_path):
+    # fill runs at setup; on a restart it must keep the restored field, not refill it.
     path = tmp_path / "ck.h5"
     with demo() as a:
         a.run(5)
@@ -271,3 +267,31 @@ def test_surfaces_and_materials():
     assert scene.material("grit")["density"] == 2650.0
     assert scene.materials["grit"].unit("density") == "kg/m^3"
     scene.close()
+
+
+def test_load_restores_meta_from_scene_text(tmp_path, demo_scene):
+    demo_scene.run(1)
+    demo_scene.save(tmp_path / "d.h5")
+    with pywear.Scene.load(tmp_path / "d.h5") as back:
+        assert back.meta == {"name": "demo", "steps": 20}
+
+
+def test_threads_each_get_a_context():
+    # No global state in the library: one context per thread, scenes run concurrently.
+    import threading
+    results, contexts = {}, {}
+
+    def work(k):
+        contexts[k] = pywear.context()
+        with demo() as scene:
+            scene.run(10 + k)
+            results[k] = scene.field("temperature").copy()
+
+    threads = [threading.Thread(target=work, args=(k,)) for k in range(3)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert len({id(c) for c in contexts.values()}) == 3
+    for k, T in results.items():
+        np.testing.assert_allclose(T, analytic_temperature(10 + k), rtol=RTOL, atol=0)

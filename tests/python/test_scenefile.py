@@ -3,7 +3,6 @@ relative paths."""
 
 import os
 
-import meshio
 import numpy as np
 import pytest
 

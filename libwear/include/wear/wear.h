@@ -1,6 +1,6 @@
 /* libwear public C API.
  *
- * This header is parsed by cffi (pywear/_build_ffi.py): keep it free of function-like macros,
+ * This header is parsed by cffi (pywear/_ffi_build.py): keep it free of function-like macros,
  * inline functions and conditional compilation inside the declarations.  Object-like integer
  * macros are fine.
  *
