@@ -50,8 +50,10 @@ typedef struct ElMesh {
   const double *xyz;    /* nnodes x 3 */
   const int64_t *tets;  /* ntets x npe */
 } ElMesh;
+/* mode: 0 mean of the element values at the node, 1 linear patch fit (SPR), 2 quadratic patch
+ * fit for P2 (linear for P1). */
 int el_recover(const ElMesh *m, const double *u, const double *lambda, const double *mu,
-               double *out);
+               int mode, double *out);
 
 /* ---- solver (solver_cholmod.c) ------------------------------------------------------------ */
 typedef struct ElSolver ElSolver;
@@ -79,6 +81,9 @@ void el_solver_times(const ElSolver *s, ElTimes *t);
 typedef struct ElDirichlet {
   int32_t region;
   int mask;             /* bit c: component c prescribed */
+  int from_field;       /* bit c: value from the displacement_field at each node */
+  int on_axis;          /* -1, or only the region's nodes with coordinate on_axis == on_value */
+  double on_value;      /* m */
   double value[3];      /* m */
 } ElDirichlet;
 typedef struct ElTraction {
