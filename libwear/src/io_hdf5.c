@@ -1,8 +1,8 @@
 /* HDF5 files: wear_scene_save, wear_scene_checkpoint, wear_scene_load.
  *
- * Layout ("libwear-1"; numbers little-endian f64 / i64 / i32 / u8; strings fixed-length UTF-8,
- * NUL-terminated; a text attribute longer than TEXT_ATTR_MAX is a string dataset of the same
- * name in the group instead):
+ * Layout ("libwear-1", HDF5 1.8 object formats, so metadata is checksummed and attributes may
+ * exceed 64 kB; numbers little-endian f64 / i64 / i32 / u8; strings fixed-length UTF-8,
+ * NUL-terminated):
  *   /mesh/nodes (n,3) tets (ntets,4|10) tris (ntris,3) tri_regions (ntris); attr region_names
  *   /fields/<name> (count,ncomp); attrs unit, location, surface
  *   /particles/<array> (n,ncomp), material (n), id (n), vertices (n) = 0..n-1 for XDMF;
@@ -277,29 +277,6 @@ static int write_attr_strings(Io *io, hid_t obj, const char *name, int n,
   return rc;
 }
 
-/* Attributes live in the object header, at most 64 kB in this file format: a longer text (a
- * big scene file, long parameters) becomes a string dataset of the same name in the group. */
-#define TEXT_ATTR_MAX 60000
-static int write_group_text(Io *io, hid_t group, const char *name, const char *value,
-                            const char *objpath) {
-  const char *v = value ? value : "";
-  size_t len = strlen(v);
-  if (len < TEXT_ATTR_MAX)
-    return write_attr_string(io, group, name, v, objpath);
-  int rc = WEAR_OK;
-  char obj[256];
-  snprintf(obj, sizeof obj, "%s/%s", objpath, name);
-  hid_t t = string_type(len + 1), space = H5Screate(H5S_SCALAR), d = -1;
-  if (t < 0 || space < 0 ||
-      (d = H5Dcreate2(group, name, t, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT)) < 0 ||
-      H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) < 0)
-    rc = H5_ERR(io, WEAR_ERR_IO, "cannot write", obj);
-  h5close(&d);
-  h5close(&space);
-  h5close(&t);
-  return rc;
-}
-
 static int write_attr_f64(Io *io, hid_t obj, const char *name, int n, const double *v,
                           const char *objpath) {
   return write_attr(io, obj, name, objpath, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, (hsize_t)n,
@@ -515,7 +492,7 @@ static int write_meta(Io *io, WearScene *scene, int checkpoint) {
   snprintf(ver, sizeof ver, "%u.%u.%u", maj, min, rel);
   int rc = make_group(io, io->file, "meta", "/meta", &g);
   if (!rc)
-    rc = write_group_text(io, g, "scene_text", scene->text ? scene->text : "", "/meta");
+    rc = write_attr_string(io, g, "scene_text", scene->text ? scene->text : "", "/meta");
   if (!rc)
     rc = write_attr_string(io, g, "wear_version", wear_version_string(), "/meta");
   if (!rc)
@@ -541,7 +518,7 @@ static int write_meta(Io *io, WearScene *scene, int checkpoint) {
     if (!rc)
       rc = write_attr_string(io, ei, "plugin", e->plugin, obj);
     if (!rc)
-      rc = write_group_text(io, ei, "params", params ? params : "", obj);
+      rc = write_attr_string(io, ei, "params", params ? params : "", obj);
     if (!rc)
       rc = write_attr_f64(io, ei, "clock", 1, &e->clock, obj);
     if (!rc)
@@ -626,6 +603,58 @@ static int write_fully(int fd, const unsigned char *buf, size_t n) {
   return 0;
 }
 
+/* Bob Jenkins' lookup3 hash (public domain, 2006), byte-wise: HDF5's metadata checksum. */
+#define ROT32(x, k) (((x) << (k)) | ((x) >> (32 - (k))))
+static uint32_t lookup3(const unsigned char *k, size_t length) {
+  uint32_t a, b, c;
+  a = b = c = 0xdeadbeefu + (uint32_t)length;
+  while (length > 12) {
+    a += (uint32_t)k[0] | (uint32_t)k[1] << 8 | (uint32_t)k[2] << 16 | (uint32_t)k[3] << 24;
+    b += (uint32_t)k[4] | (uint32_t)k[5] << 8 | (uint32_t)k[6] << 16 | (uint32_t)k[7] << 24;
+    c += (uint32_t)k[8] | (uint32_t)k[9] << 8 | (uint32_t)k[10] << 16 | (uint32_t)k[11] << 24;
+    a -= c; a ^= ROT32(c, 4);  c += b;
+    b -= a; b ^= ROT32(a, 6);  a += c;
+    c -= b; c ^= ROT32(b, 8);  b += a;
+    a -= c; a ^= ROT32(c, 16); c += b;
+    b -= a; b ^= ROT32(a, 19); a += c;
+    c -= b; c ^= ROT32(b, 4);  b += a;
+    length -= 12;
+    k += 12;
+  }
+  if (length == 0)
+    return c;
+  uint32_t w[3] = {0, 0, 0};
+  for (size_t i = 0; i < length; i++)
+    w[i / 4] += (uint32_t)k[i] << (8 * (i % 4));
+  a += w[0];
+  b += w[1];
+  c += w[2];
+  c ^= b; c -= ROT32(b, 14);
+  a ^= c; a -= ROT32(c, 11);
+  b ^= a; b -= ROT32(a, 25);
+  c ^= b; c -= ROT32(b, 16);
+  a ^= c; a -= ROT32(c, 4);
+  b ^= a; b -= ROT32(a, 14);
+  c ^= b; c -= ROT32(b, 24);
+  return c;
+}
+
+/* H5Fget_file_image (HDF5 1.10.8) patches the superblock of the image it returns (its status
+ * flags / end-of-file address) without recomputing the checksum of a version 2 or 3
+ * superblock, so HDF5 refuses the file it produced.  Recompute it: the superblock is at offset
+ * 0 (no user block); its checksum covers 12 bytes plus four addresses. */
+static void fix_superblock_checksum(unsigned char *img, size_t n) {
+  static const unsigned char sig[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
+  if (n < 12 || memcmp(img, sig, 8) != 0 || (img[8] != 2 && img[8] != 3))
+    return;
+  size_t addr = img[9], len = 12 + 4 * addr;
+  if (addr < 2 || addr > 16 || len + 4 > n)
+    return;
+  uint32_t c = lookup3(img, len);
+  for (int i = 0; i < 4; i++)
+    img[len + (size_t)i] = (unsigned char)(c >> (8 * i));
+}
+
 /* The file is built by HDF5 in memory (core driver, no backing store) and written out by us:
  * with HDF5 writing to disk itself, a failing write (disk full) makes H5Fclose fail and leaves
  * a half-closed file id behind that HDF5 later crashes on.  This way every disk error is a
@@ -635,10 +664,11 @@ static int build_image(Io *io, const char *label, WearScene *scene, int checkpoi
   int rc = WEAR_OK;
   *image = NULL;
   *size = 0;
-  /* the earliest file format on purpose: H5Fget_file_image in HDF5 1.10 leaves a version 2
-   * superblock (H5F_LIBVER_V18 and later) with a wrong checksum */
+  /* HDF5 1.8 object formats: checksummed metadata (a damaged file fails HDF5's checks instead
+   * of being parsed) and attributes over 64 kB (a long scene text) in dense storage */
   hid_t fapl = strong_fapl();
-  if (fapl < 0 || H5Pset_fapl_core(fapl, (size_t)1 << 20, 0) < 0) {
+  if (fapl < 0 || H5Pset_fapl_core(fapl, (size_t)1 << 20, 0) < 0 ||
+      H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_V18) < 0) {
     rc = H5_ERR(io, WEAR_ERR_IO, "cannot prepare to write the file", "");
     h5close(&fapl);
     return rc;
@@ -674,6 +704,8 @@ static int build_image(Io *io, const char *label, WearScene *scene, int checkpoi
                     io->path, n);
   if (!rc && H5Fget_file_image(io->file, *image, (size_t)n) != n)
     rc = H5_ERR(io, WEAR_ERR_IO, "cannot copy the file image", "");
+  if (!rc)
+    fix_superblock_checksum(*image, (size_t)n);
   if (H5Fclose(io->file) < 0 && !rc)
     rc = H5_ERR(io, WEAR_ERR_IO, "cannot close the file", "");
   io->file = -1;
@@ -921,9 +953,9 @@ done:
 
 static void arr_close(Arr *a) { h5close(&a->d); }
 
-/* Read the whole dataset into buf (a->n elements of mtype).  The data must really be in the
- * file: a corrupt shape must not make us allocate and read gigabytes of fill values. */
-static int arr_read(Io *io, Arr *a, const char *obj, hid_t mtype, void *buf) {
+/* The data of a dataset must really be in the file, checked before anything is allocated for
+ * it: a corrupt shape must not make us allocate and read gigabytes of fill values. */
+static int arr_check(Io *io, Arr *a, const char *obj) {
   if (a->n == 0)
     return WEAR_OK;
   int rc = WEAR_OK;
@@ -952,11 +984,19 @@ static int arr_read(Io *io, Arr *a, const char *obj, hid_t mtype, void *buf) {
                     io->path, obj, (unsigned long long)stored, (unsigned long long)need);
     goto done;
   }
-  if (H5Dread(a->d, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0)
-    rc = H5_ERR(io, WEAR_ERR_FORMAT, "cannot read", obj);
 done:
   h5close(&dcpl);
   return rc;
+}
+
+/* Read the whole dataset into buf (a->n elements of mtype). */
+static int arr_read(Io *io, Arr *a, const char *obj, hid_t mtype, void *buf) {
+  if (a->n == 0)
+    return WEAR_OK;
+  WEAR_CALL(arr_check(io, a, obj));
+  if (H5Dread(a->d, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0)
+    return H5_ERR(io, WEAR_ERR_FORMAT, "cannot read", obj);
+  return WEAR_OK;
 }
 
 /* Allocate and read a whole dataset (NULL when it is empty). */
@@ -967,6 +1007,7 @@ static int arr_read_alloc(Io *io, Arr *a, const char *obj, hid_t mtype, size_t m
     return WEAR_OK;
   if (a->n > (hsize_t)(SIZE_MAX / msize))
     return WEAR_ERROR(io->ctx, WEAR_ERR_FORMAT, "'%s': %s is too large", io->path, obj);
+  WEAR_CALL(arr_check(io, a, obj));
   void *buf = malloc((size_t)a->n * msize);
   if (!buf)
     return WEAR_ERROR(io->ctx, WEAR_ERR_MEMORY, "'%s': no memory for %s (%llu values)",
@@ -1100,29 +1141,6 @@ static int read_attr_string(Io *io, hid_t obj, const char *name, const char *obj
   snprintf(what, sizeof what, "%s attribute '%s'", objpath, name);
   int rc = read_strings(io, a, 1, what, NULL, NULL, out);
   h5close(&a);
-  return rc;
-}
-
-/* Text written by write_group_text: an attribute, or a string dataset when it was long. */
-static int read_group_text(Io *io, hid_t group, const char *name, const char *objpath,
-                           char **out) {
-  htri_t a = H5Aexists(group, name);
-  int exists = 0;
-  *out = NULL;
-  if (a < 0)
-    return H5_ERR(io, WEAR_ERR_FORMAT, "cannot look up attributes of", objpath);
-  if (a > 0)
-    return read_attr_string(io, group, name, objpath, 1, out);
-  char obj[256];
-  snprintf(obj, sizeof obj, "%s/%s", objpath, name);
-  WEAR_CALL(link_exists(io, group, name, obj, &exists));
-  if (!exists)
-    return read_attr_string(io, group, name, objpath, 0, out); /* optional: "" */
-  hid_t d = H5Dopen2(group, name, H5P_DEFAULT);
-  if (d < 0)
-    return H5_ERR(io, WEAR_ERR_FORMAT, "cannot open the dataset", obj);
-  int rc = read_strings(io, d, 0, obj, NULL, NULL, out);
-  h5close(&d);
   return rc;
 }
 
@@ -1334,6 +1352,13 @@ static int read_particles(Io *io, WearScene *scene) {
                            &next_id);
   if (!rc && next_id < 0)
     rc = WEAR_ERROR(io->ctx, WEAR_ERR_FORMAT, "'%s': /particles next_id is negative", io->path);
+  /* every array's data is in the file before storage for n particles is allocated */
+  for (int i = 0; !rc && i < WEAR_P_ARRAY_COUNT + 2; i++) {
+    snprintf(obj, sizeof obj, "/particles/%s",
+             i < WEAR_P_ARRAY_COUNT ? wear_particle_array_name(i)
+                                    : i == WEAR_P_ARRAY_COUNT ? "material" : "id");
+    rc = arr_check(io, &arr[i], obj);
+  }
   if (!rc && n > 0) {
     rc = wear_particles_reserve(p, (int64_t)n);
     if (!rc && (!p->material || !p->id))
@@ -1661,7 +1686,7 @@ static int read_effects(Io *io, WearScene *scene, hid_t meta, int checkpoint) {
     if (!rc)
       rc = read_attr_string(io, ei, "plugin", obj, 1, &plugin);
     if (!rc)
-      rc = read_group_text(io, ei, "params", obj, &params);
+      rc = read_attr_string(io, ei, "params", obj, 0, &params);
     if (!rc)
       rc = read_attr_numbers(io, ei, "clock", obj, 0, H5T_FLOAT, H5T_NATIVE_DOUBLE, 1, &clock);
     if (!rc)
@@ -1740,7 +1765,7 @@ static int read_meta_header(Io *io, hid_t *meta, int *checkpoint) {
 static int read_all(Io *io, WearScene *scene, hid_t meta, int checkpoint) {
   char *text = NULL;
   int64_t steps = 0;
-  int rc = read_group_text(io, meta, "scene_text", "/meta", &text);
+  int rc = read_attr_string(io, meta, "scene_text", "/meta", 0, &text);
   if (!rc && text[0])
     rc = wear_scene_set_text(scene, text);
   free(text);

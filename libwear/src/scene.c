@@ -245,6 +245,13 @@ int wear_scene_remove_field(WearScene *scene, const char *name) {
   return WEAR_OK;
 }
 
+int wear_scene_has_field(const WearScene *s, const char *name) {
+  for (int i = 0; s && name && i < s->nfields; i++)
+    if (!strcmp(s->fields[i]->name, name))
+      return 1;
+  return 0;
+}
+
 int wear_scene_field_count(const WearScene *s) { return s ? s->nfields : 0; }
 WearField *wear_scene_field_at(WearScene *s, int i) {
   if (!s || i < 0 || i >= s->nfields || sync_field(s, s->fields[i]) != WEAR_OK)

@@ -227,6 +227,10 @@ int main(void) {
   wear_effect_set_string(e, "fields", "hardness");
   CHECK_OK(ctx, wear_scene_setup(s));
   CHECK_OK(ctx, wear_scene_step(s));
+  /* the quiet lookup for optional inputs records nothing */
+  wear_ctx_clear_error(ctx);
+  CHECK(wear_scene_has_field(s, "hardness") == 1 && wear_scene_has_field(s, "nothing") == 0);
+  CHECK(wear_ctx_last_status(ctx) == WEAR_OK);
   wear_scene_destroy(&s);
 
   wear_ctx_destroy(&ctx);

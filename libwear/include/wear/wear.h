@@ -316,6 +316,8 @@ WearMaterial *wear_scene_material_at(WearScene *scene, int index);
 int wear_scene_add_field(WearScene *scene, const char *name, const char *unit, int location,
                          int ncomp, const char *surface, WearField **out);
 int wear_scene_field(WearScene *scene, const char *name, WearField **out);
+/* 1 when the scene holds a field of that name; records no error (for optional inputs). */
+int wear_scene_has_field(const WearScene *scene, const char *name);
 int wear_scene_field_count(const WearScene *scene);
 WearField *wear_scene_field_at(WearScene *scene, int index);
 int wear_scene_remove_field(WearScene *scene, const char *name);
