@@ -7,6 +7,11 @@ project('libwear', 'c',
 cc = meson.get_compiler('c')
 add_project_arguments('-D_POSIX_C_SOURCE=200809L', '-D_DEFAULT_SOURCE', language: 'c')
 wheel = get_option('wheel')
+if get_option('fuzz')
+  # coverage feedback from the library too, not only from the fuzz drivers
+  add_project_arguments('-fsanitize=fuzzer-no-link', language: 'c')
+  add_project_link_arguments('-fsanitize=fuzzer-no-link', language: 'c')
+endif
 
 # ---- core dependencies ----------------------------------------------------------------------
 m_dep = cc.find_library('m', required: false)

@@ -3,21 +3,25 @@
 # (clang), starting from the seed corpora in fuzz/corpus/<target>/ (copied, so the committed
 # seeds stay as they are).  Usage: fuzz/run.sh BUILD_DIR SECONDS
 set -euo pipefail
-build=$1
+build=$(cd "$1" && pwd)
 seconds=${2:-20}
 top=$(cd "$(dirname "$0")/.." && pwd)
 status=0
 for exe in "$build"/fuzz/fuzz_*; do
-  [ -x "$exe" ] || continue
+  [ -f "$exe" ] && [ -x "$exe" ] || continue
   name=$(basename "$exe")
   target=${name#fuzz_}
   work=$(mktemp -d)
   [ -d "$top/fuzz/corpus/$target" ] && cp -r "$top/fuzz/corpus/$target/." "$work/"
   echo "fuzz: $name for ${seconds}s"
+  # -rss_limit_mb: HDF5 may allocate what a corrupt header claims; a clean refusal is fine, an
+  # allocation past the limit is reported as a finding
   if ! (cd "$work" && "$exe" -max_total_time="$seconds" -print_final_stats=1 -max_len=65536 \
-        "$work" 2>&1 | tail -n 12); then
+        -rss_limit_mb=2048 -timeout=10 "$work" > fuzz.log 2>&1); then
+    tail -n 30 "$work/fuzz.log"
     echo "fuzz: $name FOUND A CRASH (artifacts in $work)"; status=1; continue
   fi
+  grep -E "^stat::number_of_executed_units|^stat::peak_rss_mb" "$work/fuzz.log" | tr '\n' ' '; echo
   rm -rf "$work"
 done
 exit $status
