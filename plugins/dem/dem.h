@@ -1,0 +1,257 @@
+/* Shared types of the DEM plugin: material pair properties, contact kernels, neighbour lists,
+ * contact histories, walls and meshes.  Each concern lives in its own file:
+ *
+ *   props.c            material properties, pair table, restitution -> damping ratio
+ *   timestep.c         Rayleigh time step and the stable limit
+ *   contact_hertz.c    Hertz-Mindlin (no slip) normal and tangential force, Coulomb limit
+ *   rolling.c          rolling friction: EDEM standard (type A) and RVD
+ *   neighbour_cells.c  linked cells, half neighbour list with a skin, rebuild criterion
+ *   contact_history.c  tangential displacement per pair keyed by particle ids
+ *   walls.c            plane walls
+ *   mesh_contact.c     particle-triangle contact (face / edge / vertex, no double push)
+ *   integrate.c        velocity Verlet for translation and rotation
+ *   dem.c              the descriptor, parameters, setup, step, checkpoint
+ */
+#ifndef WEAR_DEM_H
+#define WEAR_DEM_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "wear/plugin.h"
+
+#define DEM_MAX_MATERIALS 16
+
+/* ---- material properties ------------------------------------------------------------------ */
+typedef struct DemMaterial {
+  char name[WEAR_NAME_MAX];
+  char kind[WEAR_NAME_MAX];
+  double E, G, nu; /* Pa, Pa, 1 */
+} DemMaterial;
+
+/* Contact of material a with material b (symmetric). */
+typedef struct DemPair {
+  double estar;  /* Pa: 1/E* = (1 - nu_a^2)/E_a + (1 - nu_b^2)/E_b */
+  double gstar;  /* Pa: 1/G* = (2 - nu_a)/G_a + (2 - nu_b)/G_b */
+  double e;      /* coefficient of restitution */
+  double beta;   /* damping ratio, >= 0 (|ln e| / sqrt(ln^2 e + pi^2) for the EDEM map) */
+  double mu;     /* static friction */
+  double mur;    /* rolling friction */
+} DemPair;
+
+typedef enum DemRolling { DEM_ROLL_NONE = 0, DEM_ROLL_STANDARD = 1, DEM_ROLL_RVD = 2 } DemRolling;
+typedef enum DemCoulomb { DEM_COULOMB_SPRING = 0, DEM_COULOMB_TOTAL = 1 } DemCoulomb;
+typedef enum DemRestMap { DEM_REST_EDEM = 0, DEM_REST_EXACT = 1 } DemRestMap;
+
+/* Options of the contact model that a scene chooses. */
+typedef struct DemModel {
+  int rolling;  /* DemRolling */
+  int coulomb;  /* DemCoulomb: damping outside (spring) or inside (total) the Coulomb test */
+  int clamp;    /* 1: normal force clamped at >= 0 (no attraction at the end of a contact) */
+} DemModel;
+
+/* props.c */
+int dem_material_read(WearEffect *e, WearScene *scene, const char *name, DemMaterial *out);
+int dem_pair_make(WearEffect *e, WearScene *scene, const DemMaterial *a, const DemMaterial *b,
+                  int restmap, int clamp, DemPair *out);
+/* Damping ratio beta for restitution e: EDEM's map, or the one that gives e exactly for the
+ * Hertz spring with this damping (clamped or not). */
+double dem_beta_edem(double e);
+double dem_beta_exact(double e, int clamp);
+/* Restitution that the Hertz spring with EDEM's damping and ratio beta gives (integrated in
+ * dimensionless form; independent of the impact speed). */
+double dem_restitution_of_beta(double beta, int clamp);
+
+/* timestep.c */
+double dem_rayleigh_step(double radius, double density, double shear_modulus, double poisson);
+
+/* ---- contact kernels ---------------------------------------------------------------------- */
+/* Result of one contact evaluation. */
+typedef struct DemContactOut {
+  double fn;      /* N: normal force along n (elastic + damping, clamped when asked) */
+  double fn_el;   /* N: elastic Hertz part, >= 0 */
+  double ft[3];   /* N: tangential force on body i */
+  double vt_mag;  /* m/s: tangential speed at the contact point */
+} DemContactOut;
+
+/* Hertz-Mindlin no-slip contact.  n: unit normal pointing from body j into body i; delta > 0
+ * overlap; vc: velocity of i relative to j at the contact point; ht: tangential displacement
+ * (in/out, updated and rotated onto the tangent plane); dt_hist: time over which vc acts on ht
+ * (0 for a force evaluation that must not advance the history). */
+void dem_hertz(const DemModel *m, const DemPair *pp, double delta, double rstar, double mstar,
+               const double n[3], const double vc[3], double dt_hist, double ht[3],
+               DemContactOut *out);
+
+/* rolling.c: torque on body i (ti) and body j (tj, may be NULL for a wall) */
+void dem_rolling(int model, double mur, double fn_el, double ai, double aj, double rstar,
+                 const double wi[3], const double wj[3], double ti[3], double tj[3]);
+
+/* ---- neighbour lists (neighbour_cells.c) -------------------------------------------------- */
+typedef struct DemCells {
+  double lo[3], h;
+  int64_t nc[3], ncells;
+  int32_t *head;  /* ncells: first particle of each cell (index into order), -1 empty */
+  int32_t *next;  /* n: next particle in the same cell, -1 */
+  int64_t cap_cells, cap_n;
+} DemCells;
+
+typedef struct DemPairs {
+  int64_t n, cap;
+  int32_t *i, *j;  /* particle indices, ids[i] < ids[j] */
+  double *ht;      /* 3 per pair: tangential displacement of i relative to j */
+  uint8_t *touch;  /* 1 while in contact */
+} DemPairs;
+
+int dem_cells_build(DemCells *c, int64_t n, const double *x, double h);
+void dem_cells_free(DemCells *c);
+int dem_pairs_build(DemPairs *p, const DemCells *c, int64_t n, const double *x,
+                    const double *r, const int64_t *ids, double skin);
+void dem_pairs_free(DemPairs *p);
+
+/* ---- contact history (contact_history.c) -------------------------------------------------- */
+/* A stored tangential displacement: key (a, b, c) = (id_i, id_j, 0) for particle pairs,
+ * (particle id, wall key, triangle) for walls and meshes. */
+typedef struct DemHist {
+  int64_t a, b, c;
+  double ht[3];
+} DemHist;
+
+typedef struct DemHistSet {
+  int64_t n, cap;
+  DemHist *h; /* sorted by (a, b, c) */
+} DemHistSet;
+
+int dem_hist_reserve(DemHistSet *s, int64_t cap);
+int dem_hist_push(DemHistSet *s, int64_t a, int64_t b, int64_t c, const double ht[3]);
+void dem_hist_sort(DemHistSet *s);
+/* Index of the entry with this key, or -1. */
+int64_t dem_hist_find(const DemHistSet *s, int64_t a, int64_t b, int64_t c);
+/* First entry with keys (a, b), or -1. */
+int64_t dem_hist_find2(const DemHistSet *s, int64_t a, int64_t b);
+void dem_hist_free(DemHistSet *s);
+/* Particle-pair histories: save the touching pairs before a rebuild, restore after. */
+int dem_hist_from_pairs(DemHistSet *s, const DemPairs *p, const int64_t *ids);
+void dem_hist_to_pairs(const DemHistSet *s, DemPairs *p, const int64_t *ids);
+
+/* ---- walls and meshes --------------------------------------------------------------------- */
+typedef struct DemPlane {
+  double p[3], n[3]; /* a point and the unit normal pointing into the domain */
+} DemPlane;
+
+int dem_walls_parse(WearEffect *e, const char *spec, DemPlane **out, int *n);
+
+/* One surface as the DEM sees it at the current time. */
+typedef struct DemSurface {
+  WearSurface *s;
+  int64_t nnodes, ntris;
+  const int64_t *tris;
+  double *x;      /* current node positions, nnodes x 3 */
+  double *x_ref;  /* node positions at the last neighbour rebuild */
+  double v[3], w[3], origin[3]; /* rigid motion */
+  int accum;      /* 1: per-triangle accumulators and the draft force for this one */
+} DemSurface;
+
+/* Candidate (particle, surface, triangle) within the skin, grouped by particle (CSR). */
+typedef struct DemMeshCand {
+  int64_t n, cap;
+  int32_t *tri, *surf;
+  int64_t *start; /* nparticles + 1 */
+  int64_t cap_start;
+} DemMeshCand;
+
+/* A contact of a particle with a feature of a triangle. */
+typedef struct DemMeshHit {
+  int surf;
+  int32_t tri;
+  int feature;    /* 0 face, 1 edge, 2 vertex */
+  int64_t fa, fb; /* feature key: nodes of the edge (fa < fb), or the vertex (fa) */
+  double q[3];    /* closest point */
+  double dist;
+} DemMeshHit;
+
+int dem_mesh_candidates(DemMeshCand *mc, DemSurface *surfs, int nsurf, const DemCells *cells,
+                        int64_t n, const double *x, const double *r, double skin);
+void dem_mesh_candidates_free(DemMeshCand *mc);
+/* Closest point on triangle (a, b, c) to p; feature 0 face, 1 edge (ea, eb corner indices
+ * 0..2), 2 vertex (ea). */
+void dem_closest_on_triangle(const double p[3], const double a[3], const double b[3],
+                             const double c[3], double q[3], int *feature, int *ea, int *eb);
+/* The contacts of a particle with the candidate triangles, with duplicates across shared
+ * edges and vertices removed: at most cap hits into hits; returns the count. */
+int dem_mesh_hits(const DemSurface *surfs, const DemMeshCand *mc, int64_t i, const double p[3],
+                  double radius, DemMeshHit *hits, int cap);
+
+/* ---- integration (integrate.c) ------------------------------------------------------------ */
+void dem_kick(int64_t n, double *v, double *w, const double *f, const double *t,
+              const double *m, const double *r, double half_dt);
+void dem_drift(int64_t n, double *x, const double *v, double dt);
+
+/* small vector helpers */
+static inline double dem_dot(const double a[3], const double b[3]) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+static inline void dem_cross(const double a[3], const double b[3], double c[3]) {
+  c[0] = a[1] * b[2] - a[2] * b[1];
+  c[1] = a[2] * b[0] - a[0] * b[2];
+  c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+#endif
+
+/* ---- the effect's state (dem.c) and the force loop (forces.c) ----------------------------- */
+typedef struct DemAccum {
+  double *slip_force; /* N m: sum of F_n |v_t| dt per triangle of the tool */
+  double *slip;       /* m: sum of |v_t| dt */
+  double *impulse;    /* N s: sum of F_n dt */
+  double *count;      /* 1: contacts begun */
+  double force[3];    /* N: sum over steps of the force of the particles on the tool */
+  double contacts;    /* sum over steps of the number of particle contacts on the tool */
+  int64_t ncontacts_now;
+  double tool_force_now[3];
+} DemAccum;
+
+typedef struct DemState {
+  DemModel model;
+  int nmat;                 /* particle materials; index nmat is the wall material */
+  DemMaterial mat[DEM_MAX_MATERIALS + 1];
+  DemPair *pair;            /* (nmat + 1)^2 */
+  DemPlane *planes;
+  int nplanes;
+  double g[3];
+  double dt;                /* s: the step used */
+  double dt_limit;          /* s: Rayleigh step of the smallest particle */
+  double skin_ratio, skin;  /* skin = skin_ratio * smallest radius */
+  DemSurface *surfs;
+  int nsurf, tool;          /* tool: index into surfs or -1 */
+  double domain[6];
+  int has_domain;
+
+  double time;              /* s */
+  int64_t steps, rebuilds, escaped;
+  DemCells cells;
+  DemPairs pairs;
+  DemMeshCand mc;
+  double *x_ref;            /* positions at the last rebuild */
+  double t_ref;             /* time of the last rebuild */
+  int64_t n_ref, cap_ref;
+  uint64_t gen;             /* particle generation the lists were built for */
+  int forces_valid, restored;
+  DemHistSet hist_pp;       /* scratch: pair histories across a rebuild (and restore) */
+  DemHistSet hist_w, hist_wn; /* wall and mesh contacts of the last step, and this step's */
+  DemAccum acc;
+  int accum_on;
+} DemState;
+
+typedef struct DemArrays {
+  int64_t n;
+  double *x, *v, *w, *f, *t;
+  const double *r, *m;
+  const int32_t *mat;
+  const int64_t *id;
+} DemArrays;
+
+/* Forces and torques at the current positions; dt_hist as in dem_hertz; accumulate: add to
+ * the tool's accumulators (dt_acc seconds this evaluation stands for). */
+int dem_forces(DemState *s, const DemArrays *a, double dt_hist, int accumulate, double dt_acc);
+/* Surface node positions at time t. */
+int dem_surfaces_update(DemState *s, double t);
