@@ -9,6 +9,7 @@ pywear_py_files = [
   '__main__.py',
   '_context.py',
   'cli.py',
+  'dem.py',
   'errors.py',
   'field.py',
   'materials.py',

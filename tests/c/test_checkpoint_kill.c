@@ -1,5 +1,6 @@
 /* A checkpoint killed mid-write never leaves a torn file: a child process rewrites a large
- * checkpoint in a loop and is SIGKILLed at five different moments; each time the file at the
+ * checkpoint in a loop and is SIGKILLed at five different moments (after a different number of
+ * rewrites, and 0 to 30 ms into writing a temporary); each time the file at the
  * path must load and be one complete checkpoint (every value of its big field equal to the
  * stamp it was written with).  Temporaries the killed child left behind ("<path>.tmp-<pid>")
  * may exist; they must not be taken for the checkpoint, and loading one must not crash. */
@@ -145,6 +146,7 @@ int main(void) {
   CHECK(check_file(ctx, path, nvalues, &k) == 1 && k == 0);
 
   const double factors[5] = {0.2, 0.7, 1.3, 2.2, 3.9};
+  const double offsets[5] = {0.0, 0.002, 0.005, 0.010, 0.030};
   int leftovers = 0, newer = 0;
   for (int round = 0; round < 5; round++) {
     double delay = factors[round] * tw;
@@ -152,6 +154,7 @@ int main(void) {
       delay = 0.005;
     fflush(stdout);
     fflush(stderr);
+    double t_fork = now_s();
     pid_t pid = fork();
     CHECK(pid >= 0);
     if (pid == 0) {
@@ -165,7 +168,15 @@ int main(void) {
     }
     if (pid < 0)
       break;
+    /* let it run a while, then catch it inside a write: wait for its temporary to appear and
+     * kill it a few milliseconds into writing it */
     sleep_s(delay);
+    char child_tmp[PATH_MAX + 64];
+    snprintf(child_tmp, sizeof child_tmp, "%s.tmp-%ld", path, (long)pid);
+    double t_wait = now_s();
+    while (access(child_tmp, F_OK) != 0 && now_s() - t_wait < 5.0)
+      sleep_s(0.0001);
+    sleep_s(offsets[round]);
     kill(pid, SIGKILL);
     int status = 0;
     waitpid(pid, &status, 0);
@@ -195,6 +206,10 @@ int main(void) {
     }
     CHECK(strcmp(tail, "</Xdmf>\n") == 0);
 
+    printf("round %d: killed %.1f ms after its temporary appeared (%.1f ms after the fork): "
+           "the file holds stamp %lld (%s)\n",
+           round, 1e3 * offsets[round], 1e3 * (now_s() - t_fork), (long long)k,
+           k == 0 ? "checkpoint A" : "a newer checkpoint");
     /* leftovers of the killed child: never the checkpoint; loading one must not crash */
     char left[8][PATH_MAX + 260];
     int nleft = list_prefixed("ck.", left, 8);
@@ -204,14 +219,15 @@ int main(void) {
         continue;
       ntmp++;
       int64_t kt = -1;
+      struct stat ts;
+      off_t size = stat(left[i], &ts) == 0 ? ts.st_size : -1;
       int rt = check_file(ctx, left[i], nvalues, &kt);
       CHECK(rt != -1); /* a torn temporary is refused, a complete one is consistent */
+      printf("  temporary left behind: %s, %lld bytes: %s\n", strrchr(left[i], '/') + 1, (long long)size,
+             rt == 0 ? "refused on load" : "complete (killed before its rename)");
       unlink(left[i]);
     }
     leftovers += ntmp;
-    printf("round %d: killed after %.1f ms: file holds stamp %lld (%s), %d temporary file(s) "
-           "left behind\n",
-           round, 1e3 * delay, (long long)k, k == 0 ? "checkpoint A" : "newer", ntmp);
   }
   printf("%d of 5 kills found a newer complete checkpoint; %d temporaries left in total\n",
          newer, leftovers);

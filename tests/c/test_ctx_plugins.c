@@ -49,15 +49,6 @@ int main(void) {
   CHECK_FAILS(ctx, wear_ctx_plugin_by_name(ctx, "prbe", &info), WEAR_ERR_KEY,
               "did you mean 'probe'");
   CHECK(strstr(wear_ctx_last_error(ctx), "no wear-prbe.so in") != NULL);
-  /* a known plugin this version does not build answers with the reason */
-  const char *unbuilt = getenv("WEAR_TEST_UNBUILT");
-  if (!unbuilt)
-    unbuilt = "dem";
-  int rc = wear_ctx_plugin_by_name(ctx, unbuilt, &info);
-  if (rc != WEAR_OK) {
-    CHECK_FAILS(ctx, wear_ctx_plugin_by_name(ctx, unbuilt, &info), WEAR_ERR_NOT_BUILT,
-                "not built");
-  }
 
   /* scan lists built modules once each, broken ones skipped with a warning, unbuilt ones
    * with their reason */
@@ -76,6 +67,18 @@ int main(void) {
     CHECK(strcmp(info.name, "badabi") != 0);
   }
   CHECK(seen_probe == 1 && seen_fill == 1 && seen_decay == 1);
+  /* a known plugin this build leaves out answers with the reason (a configuration building
+   * every known plugin has none to ask for: run-tests' sanitizer build leaves some out) */
+  for (int i = 0; i < n; i++) {
+    CHECK_OK(ctx, wear_ctx_plugin_info(ctx, i, &info));
+    if (!info.built) {
+      char name[WEAR_NAME_MAX];
+      snprintf(name, sizeof name, "%s", info.name);
+      CHECK_FAILS(ctx, wear_ctx_plugin_by_name(ctx, name, &info), WEAR_ERR_NOT_BUILT,
+                  "not built");
+      break;
+    }
+  }
   CHECK(logged >= 2); /* badabi and misnamed were skipped with a warning */
   (void)seen_unbuilt;
   CHECK_FAILS(ctx, wear_ctx_plugin_info(ctx, n, &info), WEAR_ERR_RANGE, "index");

@@ -17,7 +17,7 @@
 #include "internal.h"
 #include "wear/wear.h"
 
-static char tmpdir[PATH_MAX];
+static char tmpdir[1024]; /* short, so every path built from it fits PATH_MAX */
 
 static void in_tmp(char *out, size_t n, const char *name) {
   snprintf(out, n, "%s/%s", tmpdir, name);
@@ -501,9 +501,9 @@ static void test_round_trip(WearCtx *ctx) {
   int bad = 0;
   int items = check_xdmf(xdmf, "scene.h5", &bad);
   /* mesh: tets, nodes, 4 fields; boundary: tris, nodes, regions, flux; tool: 4; bottom: 4;
-   * particles: position, 6 arrays, material, id, 2 fields */
+   * particles: vertices, position, 6 arrays, material, id, 2 fields */
   printf("xdmf: %d DataItems checked, %d mismatches\n", items, bad);
-  CHECK(items == 6 + 4 + 4 + 4 + 11);
+  CHECK(items == 6 + 4 + 4 + 4 + 12);
   CHECK(bad == 0);
   size_t n;
   char *text = (char *)read_all(xdmf, &n);
@@ -606,6 +606,29 @@ static void test_variants(WearCtx *ctx) {
   wear_scene_destroy(&a);
   wear_scene_destroy(&b);
 
+  /* texts longer than an HDF5 attribute may be (64 kB): scene text and a parameter */
+  a = build_scene(ctx, 1);
+  size_t big = 200000;
+  char *text = malloc(big + 1);
+  if (a && text) {
+    for (size_t i = 0; i < big; i++)
+      text[i] = (char)('a' + i % 26);
+    text[big] = '\0';
+    CHECK_OK(ctx, wear_scene_set_text(a, text));
+    text[70000] = '\0';
+    CHECK_OK(ctx, wear_effect_set_string(wear_scene_effect_at(a, 2), "fields", text));
+    in_tmp(path, sizeof path, "long.h5");
+    CHECK_OK(ctx, wear_scene_save(a, path));
+    CHECK_OK(ctx, wear_scene_load(ctx, path, &b));
+    if (b) {
+      compare_scenes(a, b);
+      CHECK(strlen(wear_scene_text(b)) == big);
+    }
+  }
+  free(text);
+  wear_scene_destroy(&a);
+  wear_scene_destroy(&b);
+
   WearScene *e = NULL;
   CHECK_OK(ctx, wear_scene_create(ctx, &e));
   in_tmp(path, sizeof path, "empty.h5");
@@ -694,24 +717,29 @@ static void test_bad_files(WearCtx *ctx) {
   printf("truncated copies: %d of %d refused cleanly\n", clean, tries);
   CHECK(clean == tries);
 
-  /* a file whose dataset claims more data than it stores: overwrite /fields/temperature's
-   * extent by rewriting it as a bigger dataset with no data written */
+  /* a file whose dataset claims more data than it stores: /fields/temperature recreated
+   * without its data */
   in_tmp(path, sizeof path, "liar.h5");
   CHECK(write_all(path, bytes, n) == 0);
   f = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
   if (f >= 0) {
+    /* same shape as before, but the data was never written */
+    hsize_t dims[2] = {0, 0};
+    hid_t old = H5Dopen2(f, "/fields/temperature", H5P_DEFAULT);
+    hid_t osp = H5Dget_space(old);
+    H5Sget_simple_extent_dims(osp, dims, NULL);
+    H5Sclose(osp);
+    H5Dclose(old);
     H5Ldelete(f, "/fields/temperature", H5P_DEFAULT);
-    hsize_t dims[2] = {(hsize_t)1 << 34, 1};
     hid_t sp = H5Screate_simple(2, dims, NULL);
     hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
     H5Pset_alloc_time(dcpl, H5D_ALLOC_TIME_LATE);
     hid_t d = H5Dcreate2(f, "/fields/temperature", H5T_IEEE_F64LE, sp, H5P_DEFAULT, dcpl,
                          H5P_DEFAULT);
     hid_t as = H5Screate(H5S_SCALAR), st = H5Tcopy(H5T_C_S1);
-    H5Tset_size(st, H5T_VARIABLE);
-    const char *loc = "node";
+    H5Tset_size(st, 5);
     hid_t at = H5Acreate2(d, "location", st, as, H5P_DEFAULT, H5P_DEFAULT);
-    H5Awrite(at, st, &loc);
+    H5Awrite(at, st, "node");
     H5Aclose(at);
     H5Tclose(st);
     H5Sclose(as);
@@ -719,14 +747,35 @@ static void test_bad_files(WearCtx *ctx) {
     H5Pclose(dcpl);
     H5Sclose(sp);
     H5Fclose(f);
-    CHECK_FAILS(ctx, wear_scene_load(ctx, path, &s), WEAR_ERR_FORMAT, "/fields/temperature");
+    CHECK_FAILS(ctx, wear_scene_load(ctx, path, &s), WEAR_ERR_FORMAT, "truncated or corrupt");
+    CHECK(strstr(wear_ctx_last_error(ctx), "/fields/temperature") != NULL);
+  }
+  /* a variable-length string where libwear writes fixed-length ones: refused, not followed
+   * into the global heap */
+  in_tmp(path, sizeof path, "vlen.h5");
+  CHECK(write_all(path, bytes, n) == 0);
+  f = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
+  if (f >= 0) {
+    hid_t m = H5Gopen2(f, "/meta", H5P_DEFAULT);
+    H5Adelete(m, "kind");
+    hid_t as = H5Screate(H5S_SCALAR), st = H5Tcopy(H5T_C_S1);
+    H5Tset_size(st, H5T_VARIABLE);
+    const char *kind = "output";
+    hid_t at = H5Acreate2(m, "kind", st, as, H5P_DEFAULT, H5P_DEFAULT);
+    H5Awrite(at, st, &kind);
+    H5Aclose(at);
+    H5Tclose(st);
+    H5Sclose(as);
+    H5Gclose(m);
+    H5Fclose(f);
+    CHECK_FAILS(ctx, wear_scene_load(ctx, path, &s), WEAR_ERR_FORMAT, "variable-length");
   }
   free(bytes);
   CHECK(open_hdf5_objects() == 0);
 }
 
 static void test_failed_writes(WearCtx *ctx) {
-  char path[PATH_MAX], missing_dir[PATH_MAX];
+  char path[PATH_MAX], missing_dir[1100];
   WearScene *a = build_scene(ctx, 1);
   if (!a)
     return;
@@ -823,7 +872,7 @@ int main(void) {
   H5E_auto2_t fn0 = NULL, fn1 = NULL;
   void *d0 = NULL, *d1 = NULL;
   H5Eget_auto2(H5E_DEFAULT, &fn0, &d0);
-  char errpath[PATH_MAX];
+  char errpath[1100];
   snprintf(errpath, sizeof errpath, "%s.stderr", tmpdir);
   fflush(stderr);
   int saved = dup(2);

@@ -81,3 +81,14 @@ def subprocess_env():
     paths = [p for p in sys.path if p and glob.glob(os.path.join(p, "pywear", "_wear_cffi*.so"))]
     env["PYTHONPATH"] = os.pathsep.join(paths + [env.get("PYTHONPATH", "")]).rstrip(os.pathsep)
     return env
+
+
+@pytest.fixture
+def unbuilt_plugin():
+    """The name of a known plugin this build leaves out (its 'not built' answer is what the
+    test checks); skipped in a configuration that builds every known plugin."""
+    import pywear
+    for info in pywear.registry.scan():
+        if not info.built:
+            return info.name
+    pytest.skip("every known plugin is built in this configuration")

@@ -45,19 +45,18 @@ def test_run_uses_scene_steps_and_output(tmp_path, subprocess_env):
     assert "step/s" not in r.stderr                 # --no-progress
 
 
-def test_plugins(subprocess_env):
+def test_plugins(subprocess_env, unbuilt_plugin):
     r = pywear_cmd(["plugins"], subprocess_env)
     assert r.returncode == 0, r.stderr
     lines = {line.split()[0]: line for line in r.stdout.splitlines()}
     assert "built" in lines["probe"] and "requires=@fields" in lines["probe"]
     assert "provides=@field" in lines["fill"]
-    assert "not built" in lines["dem"]
+    assert "not built" in lines[unbuilt_plugin]
 
 
 @pytest.mark.parametrize("bad, message", [
     ("[scene]\nstesp = 3\n", "did you mean 'steps'"),
     ("[scene\n", "invalid TOML"),
-    ("[effects.dem]\n", "not built"),
     (DEMO.replace("tau = 20.0", "tau = 0.0"), "(0, 1e+12] s"),
 ])
 def test_bad_scene_exits_2(tmp_path, subprocess_env, bad, message):
@@ -67,6 +66,14 @@ def test_bad_scene_exits_2(tmp_path, subprocess_env, bad, message):
     assert r.returncode == 2
     assert message in r.stderr and r.stderr.startswith("pywear: error:")
     assert "Traceback" not in r.stderr
+    assert not (tmp_path / "x.h5").exists()
+
+
+def test_unbuilt_plugin_exits_2(tmp_path, subprocess_env, unbuilt_plugin):
+    (tmp_path / "bad.toml").write_text(f"[effects.{unbuilt_plugin}]\n")
+    r = pywear_cmd(["run", str(tmp_path / "bad.toml"), "-o", str(tmp_path / "x.h5"),
+                    "--steps", "1"], subprocess_env)
+    assert r.returncode == 2 and "not built" in r.stderr
     assert not (tmp_path / "x.h5").exists()
 
 

@@ -6,11 +6,11 @@ import pytest
 import pywear
 
 
-def test_scan_lists_built_and_unbuilt():
+def test_scan_lists_built_and_unbuilt(unbuilt_plugin):
     plugins = {p.name: p for p in pywear.registry.scan()}
     for name in ("probe", "fill", "decay"):
         assert plugins[name].built and plugins[name].path.endswith(f"wear-{name}.so")
-    assert not plugins["dem"].built and plugins["dem"].status.startswith("not built")
+    assert plugins[unbuilt_plugin].status.startswith("not built")
     assert plugins["decay"].clock == "time" and plugins["fill"].clock == "once"
     assert plugins["decay"].requires == ("@field",)
     assert plugins["fill"].provides == ("@field",)
@@ -27,6 +27,6 @@ def test_param_tables():
     assert fill["unit"].default == "1"
 
 
-def test_info_of_unbuilt_plugin():
+def test_info_of_unbuilt_plugin(unbuilt_plugin):
     with pytest.raises(pywear.NotBuiltError, match="not built"):
-        pywear.registry.info("dem")
+        pywear.registry.info(unbuilt_plugin)

@@ -53,11 +53,11 @@ def test_unknown_table_and_keys_name_the_closest():
         pywear.Scene.from_toml(DEMO.replace('n = [4, 2, 1]', 'n = "four"'))
 
 
-def test_not_built_plugin():
-    scene = pywear.Scene.from_toml(with_effect("[effects.dem]\n"))
+def test_not_built_plugin(unbuilt_plugin):
+    scene = pywear.Scene.from_toml(with_effect(f"[effects.{unbuilt_plugin}]\n"))
     with pytest.raises(pywear.NotBuiltError, match="not built"):
         scene.setup()
-    assert "dem" not in scene.loaded_plugins
+    assert unbuilt_plugin not in scene.loaded_plugins
 
 
 def test_unknown_plugin():
