@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Run every fuzz target for a while: the libFuzzer ones from a build made with -Dfuzz=true
 # (clang), starting from the seed corpora in fuzz/corpus/<target>/ (copied, so the committed
-# seeds stay as they are).  Usage: fuzz/run.sh BUILD_DIR SECONDS
+# seeds stay as they are).  The random seed is fixed (WEAR_FUZZ_SEED, default 1) so CI repeats
+# the same exploration; set another to explore further.  Usage: fuzz/run.sh BUILD_DIR SECONDS
 set -euo pipefail
 build=$(cd "$1" && pwd)
 seconds=${2:-20}
@@ -17,7 +18,7 @@ for exe in "$build"/fuzz/fuzz_*; do
   # -rss_limit_mb: HDF5 may allocate what a corrupt header claims; a clean refusal is fine, an
   # allocation past the limit is reported as a finding
   if ! (cd "$work" && "$exe" -max_total_time="$seconds" -print_final_stats=1 -max_len=65536 \
-        -rss_limit_mb=2048 -timeout=10 "$work" > fuzz.log 2>&1); then
+        -rss_limit_mb=2048 -timeout=10 -seed="${WEAR_FUZZ_SEED:-1}" "$work" > fuzz.log 2>&1); then
     tail -n 30 "$work/fuzz.log"
     echo "fuzz: $name FOUND A CRASH (artifacts in $work)"; status=1; continue
   fi
