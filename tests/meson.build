@@ -9,7 +9,5 @@ test_env.set('UBSAN_OPTIONS', 'print_stacktrace=1:halt_on_error=1')
 test_env.set('ASAN_OPTIONS', 'detect_leaks=1')
 subdir('c')
 if py.found() and get_option('python').allowed()
-  if fs.exists('python/meson.build')  # TEMP guard
-    subdir('python')
-  endif
+  subdir('python')
 endif

@@ -11,9 +11,6 @@ core_tests = {
   'checkpoint_kill': 'test_checkpoint_kill.c',
 }
 foreach name, src : core_tests
-  if not fs.exists(src)  # TEMP guard while tests are written
-    continue
-  endif
   exe = executable('test_' + name, src,
     dependencies: [wear_dep, hdf5_dep],
     include_directories: include_directories('../../libwear/src'),
