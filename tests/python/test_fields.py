@@ -134,3 +134,15 @@ def test_particle_field_follows_count():
     with pytest.raises(pywear.StaleViewError, match="particle count changed"):
         f.sum()
     assert scene.field("contacts").shape == (6,)
+
+
+def test_wrong_field_location_is_refused():
+    scene = pywear.Scene()
+    scene.set_mesh(pywear.Mesh.box([0, 0, 0], [1, 1, 1], [1, 1, 1]))
+    with pytest.raises(ValueError, match="vertex"):
+        scene.add_field("T", "K", "vertex")
+    # a surface field needs an existing surface; a particle field on no particles is empty
+    with pytest.raises(pywear.WearError, match="no surface 'tool'"):
+        scene.add_field("wear", "m", "surface", surface="tool")
+    assert scene.add_field("contacts", "1", "particle").shape == (0,)
+    assert scene.fields == ["contacts"]     # nothing half-made was left behind
