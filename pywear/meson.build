@@ -18,6 +18,7 @@ pywear_py_files = [
   'registry.py',
   'scene.py',
   'scenefile.py',
+  'wear.py',
   'surface.py',
 ]
 
