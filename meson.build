@@ -24,7 +24,8 @@ endif
 
 # ---- plugin dependencies (each a feature option) ----------------------------------------------
 sundials_dep = dependency('SUNDIALS', method: 'cmake',
-  modules: ['SUNDIALS::cvode', 'SUNDIALS::nvecserial', 'SUNDIALS::sunlinsolklu'],
+  modules: ['SUNDIALS::ida', 'SUNDIALS::nvecserial', 'SUNDIALS::sunlinsolklu',
+            'SUNDIALS::sunmatrixsparse'],
   required: get_option('quench'))
 cholmod_lib = cc.find_library('cholmod', required: get_option('elastic'))
 cholmod_ok = cholmod_lib.found() and cc.has_header('suitesparse/cholmod.h')
@@ -57,7 +58,7 @@ endif
 # reasons so that asking for a plugin left out answers "not built: ..." instead of "unknown".
 fs = import('fs')
 plugin_deps_found = {
-  'quench': [sundials_dep.found(), '-Dquench=enabled (needs SUNDIALS with KLU, through CMake)'],
+  'quench': [sundials_dep.found(), '-Dquench=enabled (needs SUNDIALS IDA with KLU, through CMake)'],
   'elastic': [cholmod_ok, '-Delastic=enabled (needs libsuitesparse-dev: CHOLMOD)'],
   'dem': [not get_option('dem').disabled(), '-Ddem=enabled'],
   'archard': [not get_option('archard').disabled(), '-Darchard=enabled'],

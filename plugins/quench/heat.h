@@ -1,0 +1,119 @@
+/* Heat conduction of the quench plugin: property tables (props.c), the finite-element
+ * discretisation on 4- and 10-node tetrahedra (fe_heat.c) and its IDA driver (ida_driver.c).
+ *
+ * Semi-discrete system (group finite elements), written as the implicit ODE IDA integrates:
+ *   sum_j M_ij de_j/dt = -sum_j K_ij(T) T_j + sum_j B_ij g(T_j) + sum_j M_ij q_j,  T_i = T(e_i)
+ *   dQ/dt              = -sum_ij B_ij g(T_j)     (heat that left through the boundary, J)
+ * with e the volumetric enthalpy (J/m^3, H(T) = int_0^T rho c_p dT), M the mass matrix
+ * (lumped or consistent), K the conductivity matrix (k at the element's mean corner
+ * temperature), B the boundary mass matrix of the cooled faces, g(T) = h(T) (T_bath - T) +
+ * eps sigma (T_bath^4 - T^4) and q the latent heat source.  With w = M 1 (the integral of each
+ * shape function), w.e + Q - t w.q is a linear invariant of the system, which BDF keeps to
+ * round-off: that is the energy balance. */
+#ifndef QUENCH_HEAT_H
+#define QUENCH_HEAT_H
+
+#include <stdint.h>
+
+/* ---- props.c: tables against temperature ----------------------------------------------- */
+typedef struct QTable {
+  int n;          /* 1: constant */
+  double *t, *v;  /* K, value; t strictly increasing */
+} QTable;
+
+double q_table_eval(const QTable *tb, double T);
+double q_table_slope(const QTable *tb, double T);
+void q_table_free(QTable *tb);
+
+/* Volumetric heat capacity C(T) = rho(T) c_p(T) sampled on a uniform grid, and its enthalpy
+ * H(T) = int_0^T C, piecewise quadratic and strictly increasing, so T(H) is exact. */
+typedef struct QCapacity {
+  int n;            /* grid points */
+  double t0, dt;    /* grid start and spacing, K */
+  double *c, *h;    /* C and H at the grid points */
+} QCapacity;
+
+int q_capacity_build(QCapacity *cap, const QTable *rho, const QTable *cp);
+void q_capacity_free(QCapacity *cap);
+double q_capacity_c(const QCapacity *cap, double T);
+double q_capacity_h(const QCapacity *cap, double T);
+double q_capacity_t(const QCapacity *cap, double H);
+
+/* Boundary flux density g(T) (W/m^2, positive into the part) and dg/dT. */
+typedef struct QBoundary {
+  QTable h;         /* heat-transfer coefficient W/(m^2 K) against surface temperature */
+  double h_scale;
+  double t_bath;    /* K */
+  double emissivity;
+} QBoundary;
+
+double q_boundary_g(const QBoundary *b, double T, double *dgdT);
+
+/* ---- fe_heat.c: discretisation ----------------------------------------------------------- */
+typedef struct QFe {
+  int64_t nnodes, ntets, nfaces;
+  int npe, fpe;             /* nodes per tet (4, 10), per boundary face (3, 6) */
+  int consistent;           /* 1: consistent mass matrix, 0: lumped */
+  const int64_t *tets;      /* the mesh's connectivity (not owned) */
+  int64_t *faces;           /* nfaces x fpe, the cooled faces */
+  double *mass;             /* lumped nodal volume (row sums for P1, HRZ for P2), m^3 */
+  double *w;                /* w = M 1: the weights of the total enthalpy, m^3 */
+  double *vol;              /* ntets: volumes */
+  double mref[100];         /* consistent element mass matrix / volume */
+  double *ke;               /* ntets x npe x npe: conductivity matrix for k = 1 */
+  double *me;               /* ntets x npe x npe: consistent mass matrix */
+  double *be;               /* nfaces x fpe x fpe: boundary mass matrix */
+  double *bsum;             /* column sums of B (the area each node carries), m^2 */
+  /* CSR pattern of the (nnodes + 1) x (nnodes + 1) Jacobian: the node graph plus the last row
+   * (the boundary heat Q) over the boundary nodes. */
+  int64_t n, nnz;
+  int64_t *rowptr, *colind;
+  int64_t *emap;            /* ntets x npe x npe positions in the CSR values */
+  int64_t *fmap;            /* nfaces x fpe x fpe positions */
+  int64_t *qmap;            /* nnodes: position of (Q row, node) or -1 */
+  int64_t *diag;            /* n: position of the diagonal */
+} QFe;
+
+/* cooled[t] != 0 selects boundary triangle t of the mesh for the Robin condition.  Returns 0,
+ * or a WEAR status with the reason in err. */
+int q_fe_build(QFe *fe, int64_t nnodes, const double *xyz, int64_t ntets, int npe,
+               int consistent, const int64_t *tets, int64_t ntris, const int64_t *tris, const uint8_t *cooled,
+               char *err, int errlen);
+void q_fe_free(QFe *fe);
+
+typedef struct QHeat {
+  const QFe *fe;
+  const QCapacity *cap;
+  const QTable *k;          /* conductivity W/(m K) */
+  const QBoundary *bc;
+  const double *q;          /* latent source W/m^3 per node (or NULL) */
+  double *T, *kel, *g, *dg, *ic; /* work: nodal T, element k, g, dg/dT, 1/C */
+} QHeat;
+
+int q_heat_alloc(QHeat *h, const QFe *fe);
+void q_heat_free(QHeat *h);
+/* y: nnodes enthalpies + Q; yp its time derivative.  Residual F(t, y, yp) of the system
+ * above (M yp - r(y) - M q; Q' - qout). */
+void q_heat_residual(QHeat *h, const double *y, const double *yp, double *F);
+/* Evaluate T, 1/C, g and k at y (q_heat_residual does it too). */
+void q_heat_state(QHeat *h, const double *y);
+/* dF/dy + cj dF/dyp in the CSR pattern of fe (dk/dT terms left out: a modified Newton). */
+void q_heat_jac(QHeat *h, const double *y, double cj, double *values);
+
+/* ---- ida_driver.c ----------------------------------------------------------------------- */
+typedef struct QSolver QSolver;
+/* yp0 may be NULL: it is then computed from y0 (IDACalcIC). */
+int q_solver_create(QHeat *heat, const double *y0, double t0, double rtol, const double *atol,
+                    long max_steps, QSolver **out, char *err, int errlen);
+void q_solver_destroy(QSolver **s);
+/* Integrate to tout (a stop time: never past it); y and yp get the solution there. */
+int q_solver_advance(QSolver *s, double tout, double *y, double *yp, char *err, int errlen);
+/* Restart from (t, y, yp): after the right-hand side changed discontinuously or a restore. */
+int q_solver_reinit(QSolver *s, double t, const double *y, const double *yp, char *err,
+                    int errlen);
+/* Switch to fixed-step backward Euler with step dt (the cost comparison of the docs). */
+int q_solver_set_euler(QSolver *s, double dt, char *err, int errlen);
+/* The solver's current y and yp (after create: the consistent initial values). */
+void q_solver_current(QSolver *s, double *y, double *yp);
+void q_solver_stats(QSolver *s, long *nsteps, long *nres, long *nsetups, long *nfails);
+#endif

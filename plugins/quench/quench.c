@@ -1,0 +1,736 @@
+/* quench: transient heat treatment of a steel part.  Finite-element heat conduction with a
+ * surface-temperature-dependent Robin condition (fe_heat.c, props.c), integrated by IDA (BDF)
+ * with KLU (ida_driver.c); Li et al. (1998) phase kinetics with Scheil additivity and
+ * Koistinen-Marburger martensite (metallurgy.c), released latent heat, and the Maynier hardness
+ * mixed by seed 000's Eq. 1 (hardness.c).  docs/quench.md describes the model and its choices.
+ *
+ * One outer step advances `dt` seconds.  Metallurgy is coupled by operator splitting: after
+ * each step the phases advance along the temperatures of the step (linear in time, sub-steps of
+ * at most `phase_substep` kelvin), and the latent heat they release is the heat source of the
+ * next step.  The energy balance of every step (enthalpy change + heat out - latent heat in)
+ * goes to the series "<instance>.energy"; probe temperatures to "<instance>.probes". */
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "hardness.h"
+#include "heat.h"
+#include "metallurgy.h"
+#include "wear/plugin.h"
+
+#define Q_KELVIN 273.15
+#define Q_MAX_PROBES 64
+#define Q_CHECKPOINT_MAGIC 0x51554e4348763031ULL /* "QUNCHv01" */
+
+static const WearParamSpec params[] = {
+  {"steel", WEAR_PARAM_STRING, "", 0, "25CrMo4", 0, 0, 0, 0, NULL,
+   "steel: a scene material of this name, else data/materials/steel/<name>.toml"},
+  {"quenchant", WEAR_PARAM_STRING, "", 0, "water", 0, 0, 0, 0, NULL,
+   "quenchant: a scene material of this name, else data/materials/quenchant/<name>.toml "
+   "(heat_transfer_coefficient against surface temperature, bath_temperature)"},
+  {"start_temperature", WEAR_PARAM_REAL, "K", 1123.15, NULL, 250, 2000, 0, 0, NULL,
+   "austenitising temperature the part starts from (default: the steel's "
+   "metallurgy.austenitising_temperature)"},
+  {"bath_temperature", WEAR_PARAM_REAL, "K", 293.15, NULL, 200, 1500, 0, 0, NULL,
+   "quenchant temperature (default: the quenchant's bath_temperature)"},
+  {"h", WEAR_PARAM_REAL, "W/(m^2 K)", 1000, NULL, 0, 1e7, 1, 0, NULL,
+   "constant heat-transfer coefficient; when set it replaces the quenchant's table"},
+  {"h_scale", WEAR_PARAM_REAL, "1", 1, NULL, 0, 1000, 1, 0, NULL,
+   "factor on the heat-transfer coefficient (calibration, agitation, a jet)"},
+  {"emissivity", WEAR_PARAM_REAL, "1", 0, NULL, 0, 1, 0, 0, NULL,
+   "surface emissivity for radiation to the bath temperature (0: none)"},
+  {"cooled", WEAR_PARAM_STRING, "", 0, "", 0, 0, 0, 0, NULL,
+   "comma-separated boundary regions in the quenchant (empty: every region not insulated)"},
+  {"insulated", WEAR_PARAM_STRING, "", 0, "", 0, 0, 0, 0, NULL,
+   "comma-separated boundary regions with no heat flux (symmetry planes, masked faces)"},
+  {"dt", WEAR_PARAM_REAL, "s", 1, NULL, 0, 1e6, 1, 0, NULL,
+   "time advanced per outer step (the output interval; IDA picks its own steps inside)"},
+  {"rtol", WEAR_PARAM_REAL, "1", 1e-6, NULL, 0, 0.1, 1, 0, NULL,
+   "IDA relative tolerance (on the nodal enthalpy, about the same on T in K)"},
+  {"atol", WEAR_PARAM_REAL, "K", 1e-3, NULL, 0, 100, 1, 0, NULL, "IDA absolute tolerance"},
+  {"max_steps", WEAR_PARAM_INT, "1", 100000, NULL, 1, 1e9, 0, 0, NULL,
+   "most IDA steps per outer step"},
+  {"integrator", WEAR_PARAM_STRING, "", 0, "ida", 0, 0, 0, 0, "ida|euler",
+   "ida: variable-order BDF with error control (rtol, atol); euler: fixed-step backward Euler "
+   "with step euler_dt, same discretisation and solver (for comparisons)"},
+  {"euler_dt", WEAR_PARAM_REAL, "s", 0.1, NULL, 0, 1e6, 1, 0, NULL,
+   "step of integrator = euler"},
+  {"mass", WEAR_PARAM_STRING, "", 0, "auto", 0, 0, 0, 0, "auto|lumped|consistent",
+   "capacity matrix: lumped (monotone under thermal shock), consistent (third order for P2); "
+   "auto: lumped for 4-node, consistent for 10-node tets"},
+  {"latent_heat", WEAR_PARAM_BOOL, "", 1, NULL, 0, 1, 0, 0, NULL,
+   "release the latent heat of the transformations into the heat equation"},
+  {"metallurgy", WEAR_PARAM_BOOL, "", 1, NULL, 0, 1, 0, 0, NULL,
+   "compute phases and hardness (off: temperature only, any material)"},
+  {"grain_size", WEAR_PARAM_REAL, "1", 8, NULL, -3, 20, 0, 0, NULL,
+   "ASTM E112 prior-austenite grain size (default: the steel's metallurgy.grain_size_astm)"},
+  {"km_alpha", WEAR_PARAM_REAL, "1/K", 0.011, NULL, 0, 1, 1, 0, NULL,
+   "Koistinen-Marburger coefficient (0.011 classic; van Bohemen gives 0.0205 for 25CrMo4)"},
+  {"maynier", WEAR_PARAM_STRING, "", 0, "log10", 0, 0, 0, 0, "log10|seed",
+   "Maynier form: log10 (Maynier 1978, correct) or seed (seed 000 as printed: ln)"},
+  {"phase_substep", WEAR_PARAM_REAL, "K", 2, NULL, 0, 50, 1, 0, NULL,
+   "largest temperature change per metallurgy sub-step"},
+  {"probes", WEAR_PARAM_STRING, "m", 0, "", 0, 0, 0, 0, NULL,
+   "probe points 'x,y,z;x,y,z;...' (nearest node); temperatures go to <instance>.probes"},
+};
+enum { NPARAMS = sizeof params / sizeof params[0] };
+
+static const char *const provides[] = {"temperature", "ferrite",  "pearlite",
+                                       "bainite",     "martensite", "austenite",
+                                       "hardness",    "cooling_rate_700", "t85", NULL};
+enum { F_T, F_FERRITE, F_PEARLITE, F_BAINITE, F_MARTENSITE, F_AUSTENITE, F_HV, F_VR, F_T85,
+       NFIELDS };
+static const char *const field_unit[NFIELDS] = {"K", "1", "1", "1", "1", "1", "HV", "K/h", "s"};
+
+typedef struct QuenchState {
+  int built;
+  uint64_t mesh_gen;
+  int64_t nn;
+  QFe fe;
+  QTable k, rho, cp;
+  QCapacity cap;
+  QBoundary bc;
+  QHeat heat;
+  QSolver *solver;
+  int metallurgy, latent, form;
+  QComposition comp;
+  QKinetics *kin;
+  double latent_heat; /* J/kg */
+  double time, dt, substep, t_start;
+  WearScene *scene; /* for restore, which rewrites the fields */
+  double *y, *ydot, *work, *tprev, *rprev, *q, *vr, *t800, *t500;
+  int q_dirty;
+  QPhaseState *ph;
+  int nprobes;
+  int64_t probe_node[Q_MAX_PROBES];
+  char energy_series[WEAR_NAME_MAX + 16], probe_series[WEAR_NAME_MAX + 16];
+  char probe_columns[Q_MAX_PROBES * 24 + 16];
+} QuenchState;
+
+static void state_clear(QuenchState *s) {
+  q_solver_destroy(&s->solver);
+  q_heat_free(&s->heat);
+  q_fe_free(&s->fe);
+  q_table_free(&s->k);
+  q_table_free(&s->rho);
+  q_table_free(&s->cp);
+  q_table_free(&s->bc.h);
+  q_capacity_free(&s->cap);
+  free(s->kin);
+  free(s->y);
+  free(s->ydot);
+  free(s->work);
+  free(s->tprev);
+  free(s->rprev);
+  free(s->q);
+  free(s->vr);
+  free(s->t800);
+  free(s->t500);
+  free(s->ph);
+  memset(s, 0, sizeof *s);
+}
+
+static int quench_create(WearEffect *e, void **state) {
+  *state = calloc(1, sizeof(QuenchState));
+  if (!*state)
+    return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory for the quench state");
+  return WEAR_OK;
+}
+
+static void quench_destroy(void *state) {
+  if (!state)
+    return;
+  state_clear(state);
+  free(state);
+}
+
+/* ---- materials ------------------------------------------------------------------------------ */
+static int get_material(WearEffect *e, WearScene *scene, const char *kind, const char *name,
+                        WearMaterial **out) {
+  for (int i = 0; i < wear_scene_material_count(scene); i++) {
+    WearMaterial *m = wear_scene_material_at(scene, i);
+    if (!strcmp(wear_material_name(m), name)) {
+      *out = m;
+      return WEAR_OK;
+    }
+  }
+  WearMaterial *m = NULL;
+  int rc = wear_material_find(wear_effect_ctx(e), kind, name, &m);
+  if (rc)
+    return rc; /* the core's message names the directories searched */
+  rc = wear_scene_add_material(scene, m);
+  wear_material_destroy(&m);
+  if (rc)
+    return rc;
+  return wear_scene_material(scene, name, out);
+}
+
+static int has_key(const WearMaterial *m, const char *key) {
+  for (int i = 0; i < wear_material_key_count(m); i++)
+    if (!strcmp(wear_material_key(m, i), key))
+      return 1;
+  return 0;
+}
+
+/* A property as a constant (key) or a table (key.temperature, key.value); every value must
+ * lie in [lo, hi] and the temperatures must increase strictly. */
+static int read_table(WearEffect *e, const WearMaterial *m, const char *key, const char *unit,
+                      double lo, double hi, QTable *tb) {
+  char kt[160], kv[160];
+  snprintf(kt, sizeof kt, "%s.temperature", key);
+  snprintf(kv, sizeof kv, "%s.value", key);
+  const double *t = NULL, *v = NULL;
+  const char *u;
+  int nt = 1, nv = 0;
+  if (has_key(m, key)) {
+    int rc = wear_material_get(m, key, &nv, &v, &u);
+    if (rc)
+      return rc;
+  } else if (has_key(m, kt) && has_key(m, kv)) {
+    int rc = wear_material_get(m, kt, &nt, &t, &u);
+    if (!rc)
+      rc = wear_material_get(m, kv, &nv, &v, &u);
+    if (rc)
+      return rc;
+  } else {
+    return wear_effect_error(e, WEAR_ERR_KEY,
+                             "material '%s' has neither '%s' nor '%s' and '%s' (%s)",
+                             wear_material_name(m), key, kt, kv, unit);
+  }
+  if (nv < 1 || (t && nt != nv))
+    return wear_effect_error(e, WEAR_ERR_FORMAT,
+                             "material '%s': %s has %d values against %d temperatures",
+                             wear_material_name(m), key, nv, t ? nt : 1);
+  for (int i = 0; i < nv; i++) {
+    if (!(v[i] >= lo && v[i] <= hi))
+      return wear_effect_error(e, WEAR_ERR_RANGE,
+                               "material '%s': %s[%d] = %g %s is outside [%g, %g] %s",
+                               wear_material_name(m), key, i, v[i], unit, lo, hi, unit);
+    if (t && i > 0 && !(t[i] > t[i - 1]))
+      return wear_effect_error(e, WEAR_ERR_RANGE,
+                               "material '%s': %s.temperature must increase strictly, but "
+                               "[%d] = %g K follows [%d] = %g K",
+                               wear_material_name(m), key, i, t[i], i - 1, t[i - 1]);
+  }
+  tb->n = nv;
+  tb->t = malloc((size_t)nv * sizeof *tb->t);
+  tb->v = malloc((size_t)nv * sizeof *tb->v);
+  if (!tb->t || !tb->v)
+    return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory for table %s", key);
+  for (int i = 0; i < nv; i++) {
+    tb->t[i] = t ? t[i] : 0;
+    tb->v[i] = v[i];
+  }
+  return WEAR_OK;
+}
+
+static int read_composition(WearEffect *e, const WearMaterial *m, QComposition *c) {
+  static const char *const names[] = {"C", "Si", "Mn", "Ni", "Cr", "Mo", "V", "Co", "W", "Cu"};
+  double *dst[] = {&c->C, &c->Si, &c->Mn, &c->Ni, &c->Cr, &c->Mo, &c->V, &c->Co, &c->W, &c->Cu};
+  memset(c, 0, sizeof *c);
+  if (!has_key(m, "composition.C"))
+    return wear_effect_error(e, WEAR_ERR_KEY,
+                             "steel '%s' has no composition.C (wt%%): the metallurgy needs the "
+                             "composition (or set metallurgy = false)",
+                             wear_material_name(m));
+  for (int i = 0; i < 10; i++) {
+    char key[32];
+    snprintf(key, sizeof key, "composition.%s", names[i]);
+    if (has_key(m, key)) {
+      int rc = wear_material_real(m, key, dst[i]);
+      if (rc)
+        return rc;
+    }
+  }
+  char msg[256];
+  int verdict = q_composition_check(c, msg, sizeof msg);
+  if (verdict < 0)
+    return wear_effect_error(e, WEAR_ERR_RANGE, "steel '%s': %s", wear_material_name(m), msg);
+  if (verdict > 0)
+    wear_effect_log(e, WEAR_LOG_WARNING, "steel '%s': %s", wear_material_name(m), msg);
+  return WEAR_OK;
+}
+
+static double material_real_or(const WearMaterial *m, const char *key, double def) {
+  double v;
+  if (has_key(m, key) && wear_material_real(m, key, &v) == WEAR_OK)
+    return v;
+  return def;
+}
+
+/* ---- regions -------------------------------------------------------------------------------- */
+static int region_in(const char *list, const char *name) {
+  size_t n = strlen(name);
+  for (const char *p = list; *p;) {
+    while (*p == ',' || *p == ' ')
+      p++;
+    const char *q = p;
+    while (*q && *q != ',' && *q != ' ')
+      q++;
+    if (q > p && (size_t)(q - p) == n && !strncmp(p, name, n))
+      return 1;
+    p = q;
+  }
+  return 0;
+}
+
+static int check_regions(WearEffect *e, const WearMesh *mesh, const char *key) {
+  const char *list = wear_effect_string(e, key);
+  char buf[512];
+  snprintf(buf, sizeof buf, "%s", list);
+  char *save = NULL;
+  for (char *tok = strtok_r(buf, ", ", &save); tok; tok = strtok_r(NULL, ", ", &save)) {
+    int32_t id;
+    int found = 0;
+    for (id = 0; id < wear_mesh_region_count(mesh); id++)
+      found |= !strcmp(wear_mesh_region_name(mesh, id), tok);
+    if (!found) {
+      char have[256] = "";
+      for (id = 0; id < wear_mesh_region_count(mesh); id++) {
+        size_t u = strlen(have);
+        snprintf(have + u, sizeof have - u, "%s%s", id ? ", " : "",
+                 wear_mesh_region_name(mesh, id));
+      }
+      return wear_effect_error(e, WEAR_ERR_KEY, "%s = '%s': the mesh has no region '%s' (it has: %s)",
+                               key, list, tok, have);
+    }
+  }
+  return WEAR_OK;
+}
+
+/* ---- fields --------------------------------------------------------------------------------- */
+static int get_fields(WearEffect *e, WearScene *scene, QuenchState *s, double *out[NFIELDS]) {
+  for (int f = 0; f < NFIELDS; f++) {
+    WearField *fld;
+    int rc = wear_scene_add_field(scene, provides[f], field_unit[f], WEAR_LOC_NODE, 1, NULL, &fld);
+    if (rc)
+      return rc;
+    if (wear_field_count(fld) != s->nn)
+      return wear_effect_error(e, WEAR_ERR_STALE, "field '%s' has %lld entries, the mesh %lld nodes",
+                               provides[f], (long long)wear_field_count(fld), (long long)s->nn);
+    out[f] = wear_field_data(fld);
+  }
+  return WEAR_OK;
+}
+
+static double node_hardness(const QuenchState *s, int64_t i) {
+  if (!(s->vr[i] > 0))
+    return NAN;
+  QHardness h = q_maynier(&s->comp, s->vr[i], s->form);
+  return q_mix_hardness(&h, s->ph[i].x);
+}
+
+static int write_fields(WearEffect *e, WearScene *scene, QuenchState *s) {
+  double *f[NFIELDS];
+  int rc = get_fields(e, scene, s, f);
+  if (rc)
+    return rc;
+  for (int64_t i = 0; i < s->nn; i++) {
+    f[F_T][i] = s->heat.T[i];
+    const QPhaseState *p = &s->ph[i];
+    f[F_FERRITE][i] = p->x[Q_FERRITE];
+    f[F_PEARLITE][i] = p->x[Q_PEARLITE];
+    f[F_BAINITE][i] = p->x[Q_BAINITE];
+    f[F_MARTENSITE][i] = p->x[Q_MARTENSITE];
+    f[F_AUSTENITE][i] = q_phase_austenite(p);
+    f[F_HV][i] = s->metallurgy ? node_hardness(s, i) : NAN;
+    f[F_VR][i] = s->vr[i];
+    f[F_T85][i] = s->t500[i] - s->t800[i]; /* NAN until both were crossed */
+  }
+  return WEAR_OK;
+}
+
+/* ---- setup ------------------------------------------------------------------------------------ */
+static int parse_probes(WearEffect *e, QuenchState *s, const double *xyz) {
+  const char *text = wear_effect_string(e, "probes");
+  s->nprobes = 0;
+  snprintf(s->probe_columns, sizeof s->probe_columns, "time[s]");
+  const char *p = text;
+  while (*p) {
+    double x[3];
+    int used = 0;
+    while (*p == ' ' || *p == ';')
+      p++;
+    if (!*p)
+      break;
+    if (sscanf(p, " %lf , %lf , %lf %n", &x[0], &x[1], &x[2], &used) != 3 || !isfinite(x[0]) ||
+        !isfinite(x[1]) || !isfinite(x[2]))
+      return wear_effect_error(e, WEAR_ERR_ARGUMENT,
+                               "probes = '%s': expected 'x,y,z;x,y,z;...' in m near '%.20s'",
+                               text, p);
+    if (s->nprobes >= Q_MAX_PROBES)
+      return wear_effect_error(e, WEAR_ERR_RANGE, "probes: at most %d points", Q_MAX_PROBES);
+    int64_t best = 0;
+    double bd = INFINITY;
+    for (int64_t i = 0; i < s->nn; i++) {
+      double d = 0;
+      for (int c = 0; c < 3; c++)
+        d += (xyz[3 * i + c] - x[c]) * (xyz[3 * i + c] - x[c]);
+      if (d < bd) {
+        bd = d;
+        best = i;
+      }
+    }
+    s->probe_node[s->nprobes] = best;
+    size_t u = strlen(s->probe_columns);
+    snprintf(s->probe_columns + u, sizeof s->probe_columns - u, ",T%d[K]", s->nprobes);
+    s->nprobes++;
+    p += used;
+  }
+  return WEAR_OK;
+}
+
+static int quench_setup(WearEffect *e, void *state, WearScene *scene) {
+  QuenchState *s = state;
+  state_clear(s);
+  WearMesh *mesh = wear_scene_mesh(scene);
+  if (!mesh)
+    return wear_effect_error(e, WEAR_ERR_STATE, "the scene has no mesh to quench");
+  const int npe = wear_mesh_nodes_per_tet(mesh);
+  if (npe != 4 && npe != 10)
+    return wear_effect_error(e, WEAR_ERR_MESH,
+                             "the mesh has %d nodes per tet: quench needs 4 or 10", npe);
+  s->nn = wear_mesh_node_count(mesh);
+  s->mesh_gen = wear_mesh_generation(mesh);
+  int rc;
+  WearMaterial *steel, *quenchant;
+  if ((rc = get_material(e, scene, "steel", wear_effect_string(e, "steel"), &steel)))
+    return rc;
+  if ((rc = read_table(e, steel, "thermal.conductivity", "W/(m K)", 1e-3, 1e4, &s->k)) ||
+      (rc = read_table(e, steel, "thermal.specific_heat", "J/(kg K)", 1, 1e5, &s->cp)) ||
+      (rc = read_table(e, steel, "density", "kg/m^3", 1, 1e5, &s->rho)))
+    return rc;
+  if (q_capacity_build(&s->cap, &s->rho, &s->cp))
+    return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory for the heat-capacity table");
+  /* boundary */
+  s->bc.h_scale = wear_effect_real(e, "h_scale");
+  s->bc.emissivity = wear_effect_real(e, "emissivity");
+  const int own_h = wear_effect_is_set(e, "h");
+  double bath_default = 293.15;
+  if (!own_h || !wear_effect_is_set(e, "bath_temperature")) {
+    if ((rc = get_material(e, scene, "quenchant", wear_effect_string(e, "quenchant"), &quenchant)))
+      return rc;
+    bath_default = material_real_or(quenchant, "bath_temperature", bath_default);
+    if (!own_h && (rc = read_table(e, quenchant, "heat_transfer_coefficient", "W/(m^2 K)", 0,
+                                   1e7, &s->bc.h)))
+      return rc;
+  }
+  if (own_h) {
+    s->bc.h.n = 1;
+    s->bc.h.t = calloc(1, sizeof(double));
+    s->bc.h.v = malloc(sizeof(double));
+    if (!s->bc.h.t || !s->bc.h.v)
+      return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory");
+    s->bc.h.v[0] = wear_effect_real(e, "h");
+  }
+  s->bc.t_bath = wear_effect_is_set(e, "bath_temperature") ? wear_effect_real(e, "bath_temperature")
+                                                           : bath_default;
+  s->t_start = wear_effect_is_set(e, "start_temperature")
+                   ? wear_effect_real(e, "start_temperature")
+                   : material_real_or(steel, "metallurgy.austenitising_temperature", 1123.15);
+  if (!(s->t_start >= 250 && s->t_start <= 2000))
+    return wear_effect_error(e, WEAR_ERR_RANGE,
+                             "steel '%s': metallurgy.austenitising_temperature = %g K is outside "
+                             "[250, 2000] K",
+                             wear_material_name(steel), s->t_start);
+  if (!(s->bc.t_bath < s->t_start))
+    return wear_effect_error(e, WEAR_ERR_RANGE,
+                             "bath_temperature = %g K must be below start_temperature = %g K "
+                             "(a quench cools)",
+                             s->bc.t_bath, s->t_start);
+  /* metallurgy */
+  s->metallurgy = wear_effect_bool(e, "metallurgy");
+  s->latent = s->metallurgy && wear_effect_bool(e, "latent_heat");
+  s->form = strcmp(wear_effect_string(e, "maynier"), "seed") ? Q_MAYNIER_LOG10 : Q_MAYNIER_SEED;
+  if (s->metallurgy) {
+    if ((rc = read_composition(e, steel, &s->comp)))
+      return rc;
+    double grain = wear_effect_is_set(e, "grain_size")
+                       ? wear_effect_real(e, "grain_size")
+                       : material_real_or(steel, "metallurgy.grain_size_astm", 8.0);
+    s->kin = malloc(sizeof *s->kin);
+    if (!s->kin)
+      return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory");
+    q_kinetics_init(s->kin, &s->comp, grain, wear_effect_real(e, "km_alpha"));
+    s->latent_heat = material_real_or(steel, "metallurgy.latent_heat_pearlite", 82e3);
+    if (!(s->latent_heat >= 0 && s->latent_heat < 1e7))
+      return wear_effect_error(e, WEAR_ERR_RANGE,
+                               "steel '%s': metallurgy.latent_heat_pearlite = %g J/kg is outside "
+                               "[0, 1e7) J/kg",
+                               wear_material_name(steel), s->latent_heat);
+    if (s->t_start < s->kin->ae3)
+      wear_effect_log(e, WEAR_LOG_WARNING,
+                      "start_temperature = %g K is below Ae3 = %g K: the part is taken as fully "
+                      "austenitic all the same",
+                      s->t_start, s->kin->ae3);
+  }
+  /* discretisation */
+  if ((rc = check_regions(e, mesh, "cooled")) || (rc = check_regions(e, mesh, "insulated")))
+    return rc;
+  const char *cooled_list = wear_effect_string(e, "cooled"),
+             *insulated_list = wear_effect_string(e, "insulated");
+  const int64_t ntris = wear_mesh_tri_count(mesh);
+  const int32_t *treg = wear_mesh_tri_regions(mesh);
+  uint8_t *cooled = calloc(ntris ? (size_t)ntris : 1, 1);
+  if (!cooled)
+    return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory");
+  for (int64_t t = 0; t < ntris; t++) {
+    const char *rn = wear_mesh_region_name(mesh, treg[t]);
+    rn = rn ? rn : "";
+    cooled[t] = !region_in(insulated_list, rn) && (!*cooled_list || region_in(cooled_list, rn));
+  }
+  char err[512];
+  const char *mass = wear_effect_string(e, "mass");
+  const int consistent = !strcmp(mass, "consistent") || (!strcmp(mass, "auto") && npe == 10);
+  rc = q_fe_build(&s->fe, s->nn, wear_mesh_nodes(mesh), wear_mesh_tet_count(mesh), npe,
+                  consistent, wear_mesh_tets(mesh), ntris, wear_mesh_tris(mesh), cooled, err, sizeof err);
+  free(cooled);
+  if (rc)
+    return wear_effect_error(e, rc, "%s", err);
+  if (q_heat_alloc(&s->heat, &s->fe))
+    return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory for the heat work arrays");
+  s->heat.cap = &s->cap;
+  s->heat.k = &s->k;
+  s->heat.bc = &s->bc;
+  const size_t n = (size_t)s->fe.n, nn = (size_t)s->nn;
+  s->y = malloc(n * sizeof *s->y);
+  s->ydot = calloc(n, sizeof *s->ydot);
+  s->work = calloc(n, sizeof *s->work);
+  s->tprev = malloc(nn * sizeof *s->tprev);
+  s->rprev = calloc(nn, sizeof *s->rprev);
+  s->q = calloc(nn, sizeof *s->q);
+  s->vr = malloc(nn * sizeof *s->vr);
+  s->t800 = malloc(nn * sizeof *s->t800);
+  s->t500 = malloc(nn * sizeof *s->t500);
+  s->ph = calloc(nn, sizeof *s->ph); /* calloc: the padding goes into checkpoints */
+  double *atol = malloc(n * sizeof *atol);
+  if (!s->y || !s->ydot || !s->work || !s->tprev || !s->rprev || !s->q || !s->vr || !s->t800 || !s->t500 ||
+      !s->ph || !atol) {
+    free(atol);
+    return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory for %lld nodes", (long long)nn);
+  }
+  s->heat.q = s->latent ? s->q : NULL;
+  const double h0 = q_capacity_h(&s->cap, s->t_start);
+  const double atol_e = wear_effect_real(e, "atol") * q_capacity_c(&s->cap, s->t_start);
+  for (size_t i = 0; i < nn; i++) {
+    s->y[i] = h0;
+    atol[i] = atol_e;
+    s->tprev[i] = s->heat.T[i] = s->t_start;
+    s->vr[i] = s->t800[i] = s->t500[i] = NAN;
+    q_phase_init(&s->ph[i], s->t_start);
+  }
+  s->y[nn] = 0;
+  atol[nn] = 1e300; /* the boundary heat Q is bookkeeping: it must not steer the steps */
+  rc = q_solver_create(&s->heat, s->y, 0.0, wear_effect_real(e, "rtol"), atol,
+                       (long)wear_effect_int(e, "max_steps"), &s->solver, err, sizeof err);
+  free(atol);
+  if (rc)
+    return wear_effect_error(e, rc, "%s", err);
+  if (!strcmp(wear_effect_string(e, "integrator"), "euler") &&
+      (rc = q_solver_set_euler(s->solver, wear_effect_real(e, "euler_dt"), err, sizeof err)))
+    return wear_effect_error(e, rc, "%s", err);
+  /* the consistent y'(0), and the rate at t = 0 for the 700 degC interpolation */
+  q_solver_current(s->solver, s->y, s->ydot);
+  q_heat_state(&s->heat, s->y);
+  for (size_t i = 0; i < nn; i++)
+    s->rprev[i] = s->ydot[i] * s->heat.ic[i];
+  s->dt = wear_effect_real(e, "dt");
+  s->substep = wear_effect_real(e, "phase_substep");
+  if ((rc = parse_probes(e, s, wear_mesh_nodes(mesh))))
+    return rc;
+  snprintf(s->energy_series, sizeof s->energy_series, "%s.energy", wear_effect_name(e));
+  snprintf(s->probe_series, sizeof s->probe_series, "%s.probes", wear_effect_name(e));
+  s->built = 1;
+  s->scene = scene;
+  if (wear_effect_restarting(e)) { /* restore brings the state and writes the fields */
+    double *f[NFIELDS];
+    return get_fields(e, scene, s, f);
+  }
+  return write_fields(e, scene, s);
+}
+
+/* ---- step -------------------------------------------------------------------------------------- */
+static double crossing(double a, double b, double level) { return (a - level) / (a - b); }
+
+static void metallurgy_step(QuenchState *s, double t0, double dt) {
+  const double L = s->latent_heat;
+  int any = 0;
+  for (int64_t i = 0; i < s->nn; i++) {
+    const double Ta = s->tprev[i], Tb = s->heat.T[i];
+    double ra = s->rprev[i], rb = s->ydot[i] * s->heat.ic[i];
+    /* cooling rate at 700 degC (K/h), t8/5 */
+    static const double T700 = 700 + Q_KELVIN, T800 = 800 + Q_KELVIN, T500 = 500 + Q_KELVIN;
+    if (Ta >= T700 && Tb < T700 && isnan(s->vr[i])) {
+      double u = crossing(Ta, Tb, T700);
+      s->vr[i] = -(ra + u * (rb - ra)) * 3600.0;
+    }
+    if (Ta >= T800 && Tb < T800 && isnan(s->t800[i]))
+      s->t800[i] = t0 + crossing(Ta, Tb, T800) * dt;
+    if (Ta >= T500 && Tb < T500 && isnan(s->t500[i]))
+      s->t500[i] = t0 + crossing(Ta, Tb, T500) * dt;
+    s->rprev[i] = rb;
+    s->tprev[i] = Tb;
+    if (!s->metallurgy)
+      continue;
+    double x0 = q_phase_transformed(&s->ph[i]);
+    int nsub = (int)ceil(fabs(Tb - Ta) / s->substep);
+    nsub = nsub < 1 ? 1 : nsub > 10000 ? 10000 : nsub;
+    for (int k = 0; k < nsub; k++) {
+      double T = Ta + (Tb - Ta) * (k + 0.5) / nsub;
+      q_phase_advance(s->kin, &s->ph[i], T, dt / nsub);
+    }
+    double dx = q_phase_transformed(&s->ph[i]) - x0;
+    double q = s->latent ? q_table_eval(&s->rho, Tb) * L * dx / dt : 0;
+    any |= q != 0 || s->q[i] != 0;
+    s->ydot[i] += q - s->q[i]; /* M (y' - q) = r(y): y' moves with the source */
+    s->q[i] = q;
+  }
+  s->q_dirty = any;
+}
+
+static int quench_step(WearEffect *e, void *state, WearScene *scene, double *advance) {
+  QuenchState *s = state;
+  if (!s->built)
+    return wear_effect_error(e, WEAR_ERR_STATE, "step before a successful setup");
+  WearMesh *mesh = wear_scene_mesh(scene);
+  if (!mesh || wear_mesh_generation(mesh) != s->mesh_gen)
+    return wear_effect_error(e, WEAR_ERR_STALE,
+                             "the mesh was replaced after setup: quench does not transfer its "
+                             "state to a new mesh");
+  char err[768];
+  int rc;
+  const double t0 = s->time, dt = s->dt, t1 = t0 + dt;
+  const int64_t nn = s->nn;
+  if (s->q_dirty && (rc = q_solver_reinit(s->solver, t0, s->y, s->ydot, err, sizeof err)))
+    return wear_effect_error(e, rc, "%s", err);
+  double e0 = 0, ql = 0;
+  for (int64_t i = 0; i < nn; i++) {
+    e0 += s->fe.w[i] * s->y[i];
+    ql += s->fe.w[i] * s->q[i] * dt;
+  }
+  const double q0 = s->y[nn];
+  if (!s->latent)
+    ql = 0;
+  if ((rc = q_solver_advance(s->solver, t1, s->y, s->ydot, err, sizeof err)))
+    return wear_effect_error(e, rc, "%s", err);
+  {
+    long ns, nf, nj, ne;
+    q_solver_stats(s->solver, &ns, &nf, &nj, &ne);
+    wear_effect_log(e, WEAR_LOG_DEBUG,
+                    "t = %g s: IDA totals %ld steps, %ld residuals, %ld matrix factorisations, %ld error-test "
+                    "failures",
+                    t1, ns, nf, nj, ne);
+  }
+  double e1 = 0;
+  for (int64_t i = 0; i < nn; i++) {
+    e1 += s->fe.w[i] * s->y[i];
+  }
+  /* temperatures and 1/C at t1; the rate dT/dt = y'/C is IDA's */
+  q_heat_state(&s->heat, s->y);
+  const double qb = s->y[nn] - q0, de = e1 - e0;
+  double scale = fmax(fmax(fabs(de), fabs(qb)), fmax(fabs(ql), 1e-300));
+  double row[5] = {t1, de, qb, ql, (de + qb - ql) / scale};
+  metallurgy_step(s, t0, dt);
+  s->time = t1;
+  if ((rc = wear_scene_series_append(scene, s->energy_series,
+                                     "time[s],enthalpy_change[J],boundary_heat_out[J],"
+                                     "latent_heat_in[J],relative_residual[1]",
+                                     5, row)))
+    return rc;
+  if (s->nprobes) {
+    double prow[Q_MAX_PROBES + 1];
+    prow[0] = t1;
+    for (int p = 0; p < s->nprobes; p++)
+      prow[p + 1] = s->heat.T[s->probe_node[p]];
+    if ((rc = wear_scene_series_append(scene, s->probe_series, s->probe_columns, s->nprobes + 1,
+                                       prow)))
+      return rc;
+  }
+  *advance = dt;
+  return write_fields(e, scene, s);
+}
+
+/* ---- checkpoint ---------------------------------------------------------------------------- */
+typedef struct QCheckHeader {
+  uint64_t magic;
+  int64_t nn, n;
+  double time;
+  int64_t q_dirty;
+} QCheckHeader;
+
+#define CK_ARRAYS(X)                                                                     \
+  X(s->y, s->fe.n) X(s->ydot, s->fe.n) X(s->tprev, nn) X(s->rprev, nn) X(s->q, nn) X(s->vr, nn) X(s->t800, nn) \
+  X(s->t500, nn)
+
+static int quench_checkpoint(WearEffect *e, void *state, WearBlob *out) {
+  QuenchState *s = state;
+  if (!s->built)
+    return wear_effect_error(e, WEAR_ERR_STATE, "checkpoint before a successful setup");
+  const int64_t nn = s->nn;
+  QCheckHeader h = {Q_CHECKPOINT_MAGIC, nn, s->fe.n, s->time, s->q_dirty};
+  int rc = wear_blob_append(out, &h, sizeof h);
+#define X(arr, cnt) if (!rc) rc = wear_blob_append(out, arr, (size_t)(cnt) * sizeof(double));
+  CK_ARRAYS(X)
+#undef X
+  if (!rc)
+    rc = wear_blob_append(out, s->ph, (size_t)nn * sizeof *s->ph);
+  return rc;
+}
+
+static int quench_restore(WearEffect *e, void *state, const void *data, size_t n) {
+  QuenchState *s = state;
+  if (!s->built)
+    return wear_effect_error(e, WEAR_ERR_STATE, "restore before a successful setup");
+  const int64_t nn = s->nn;
+  size_t want = sizeof(QCheckHeader) + (size_t)(2 * s->fe.n + 6 * nn) * sizeof(double) +
+                (size_t)nn * sizeof *s->ph;
+  QCheckHeader h;
+  if (n != want)
+    return wear_effect_error(e, WEAR_ERR_FORMAT,
+                             "checkpoint state is %zu bytes, expected %zu for %lld nodes", n, want,
+                             (long long)nn);
+  memcpy(&h, data, sizeof h);
+  if (h.magic != Q_CHECKPOINT_MAGIC || h.nn != nn || h.n != s->fe.n)
+    return wear_effect_error(e, WEAR_ERR_FORMAT,
+                             "checkpoint state is not a quench state of this mesh (%lld nodes)",
+                             (long long)h.nn);
+  const char *p = (const char *)data + sizeof h;
+#define X(arr, cnt)                                         \
+  memcpy(arr, p, (size_t)(cnt) * sizeof(double));           \
+  p += (size_t)(cnt) * sizeof(double);
+  CK_ARRAYS(X)
+#undef X
+  memcpy(s->ph, p, (size_t)nn * sizeof *s->ph);
+  s->time = h.time;
+  s->q_dirty = 0;
+  char err[512];
+  int rc = q_solver_reinit(s->solver, s->time, s->y, s->ydot, err, sizeof err);
+  if (rc)
+    return wear_effect_error(e, rc, "%s", err);
+  for (int64_t i = 0; i < nn; i++)
+    s->heat.T[i] = q_capacity_t(&s->cap, s->y[i]);
+  return write_fields(e, s->scene, s);
+}
+
+static const WearPluginDescriptor descriptor = {
+  .abi_version = WEAR_PLUGIN_ABI,
+  .name = "quench",
+  .version = "0.1.0",
+  .license = "MIT",
+  .summary = "quench of a steel part: FE heat conduction (IDA BDF + KLU), Li et al. phases, "
+             "Maynier hardness",
+  .provides = provides,
+  .clock = WEAR_CLOCK_TIME,
+  .params = params,
+  .nparams = NPARAMS,
+  .create = quench_create,
+  .setup = quench_setup,
+  .step = quench_step,
+  .checkpoint = quench_checkpoint,
+  .restore = quench_restore,
+  .destroy = quench_destroy,
+};
+
+const WearPluginDescriptor *wear_plugin_descriptor(void) { return &descriptor; }
