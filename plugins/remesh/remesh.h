@@ -1,0 +1,108 @@
+/* remesh plugin internals: the C side (remesh.c, transfer.c) and the two CGAL translation units
+ * (cgal_surface.cpp, cgal_volume.cpp) talk through plain arrays.  Every cgal_* function is
+ * extern "C", catches every exception and returns a WearStatus with a message in msg. Arrays it
+ * returns are malloc'ed; the caller frees them with remesh_surf_free / free. */
+#ifndef WEAR_REMESH_H
+#define WEAR_REMESH_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* The WearStatus values the CGAL units return.  They do not include wear/wear.h, so that an edit
+ * of the public header does not recompile them (minutes each); remesh.c checks at compile time
+ * that these equal the WEAR_* codes. */
+enum {
+  REMESH_OK = 0,
+  REMESH_ERR_ARGUMENT = 1,
+  REMESH_ERR_RANGE = 2,
+  REMESH_ERR_MEMORY = 4,
+  REMESH_ERR_MESH = 10
+};
+
+/* A closed triangle surface with a region id per triangle (outward normals, right-hand rule). */
+typedef struct RemeshSurf {
+  int64_t nv, nt;
+  double *xyz;     /* nv x 3 */
+  int64_t *tris;   /* nt x 3 */
+  int32_t *region; /* nt */
+} RemeshSurf;
+
+void remesh_surf_free(RemeshSurf *s);
+
+/* What the surface check found (cgal_check_surface). */
+typedef struct RemeshCheck {
+  int64_t nself;       /* pairs of intersecting triangles */
+  int64_t ndegenerate; /* degenerate triangles */
+  int64_t tri[2];      /* first offending triangle(s), -1 if none */
+  double where[3];     /* a point of the first problem, m */
+} RemeshCheck;
+
+/* Build the surface (closed, 2-manifold, outward) and look for self-intersections and degenerate
+ * triangles.  Returns WEAR_OK with the counts in chk (the caller decides), or an error when the
+ * triangles do not form a closed manifold surface. */
+int cgal_check_surface(const RemeshSurf *in, RemeshCheck *chk, char *msg, size_t msglen);
+
+typedef struct RemeshSurfOptions {
+  double target;        /* target edge length, m */
+  double feature_angle; /* deg: edges whose faces' normals differ by more are sharp */
+  int iterations;       /* isotropic remeshing iterations */
+  int protect;          /* 1: sharp edges and region boundaries split to <= target, then kept */
+} RemeshSurfOptions;
+
+typedef struct RemeshSurfReport {
+  double feature_length_in, feature_length_out; /* total length of sharp + region edges, m */
+  int64_t nfeature_edges_in, nfeature_edges_out;
+  int64_t ndegenerate_out; /* degenerate triangles the remeshing left (the caller falls back) */
+} RemeshSurfReport;
+
+/* Isotropic remeshing with sharp edges and region boundaries constrained. */
+int cgal_remesh_surface(const RemeshSurf *in, const RemeshSurfOptions *opt, RemeshSurf *out,
+                        RemeshSurfReport *rep, char *msg, size_t msglen);
+
+typedef struct RemeshVolOptions {
+  double edge_size;      /* m, along protected feature curves */
+  double facet_size;     /* m */
+  double facet_distance; /* m */
+  double facet_angle;    /* deg, lower bound */
+  double cell_size;      /* m */
+  double radius_edge;    /* cell radius-edge ratio bound (>= 2) */
+  double feature_angle;  /* deg */
+  double corner_angle;   /* deg: feature curves turning by more at a vertex keep it as a corner */
+  int perturb, exude;
+  uint32_t seed;
+} RemeshVolOptions;
+
+/* Mesh_3 tetrahedralisation of a closed surface with its sharp edges and region boundaries
+ * protected; sequential and seeded.  Out: nodes, positive 4-node tets, the boundary triangles
+ * with the region of the nearest input triangle. */
+int cgal_tetrahedralise(const RemeshSurf *in, const RemeshVolOptions *opt, int64_t *nnodes,
+                        double **xyz, int64_t *ntets, int64_t **tets, RemeshSurf *boundary,
+                        char *msg, size_t msglen);
+
+/* ---- transfer.c: plain C, an AABB tree over the old tets ---------------------------------- */
+typedef struct RemeshLocator RemeshLocator;
+
+/* nodes_per_tet 4 or 10 (values at 10-node tets are interpolated with the quadratic shape
+ * functions). */
+int remesh_locator_create(int64_t nnodes, const double *xyz, int64_t ntets, int nodes_per_tet,
+                          const int64_t *tets, RemeshLocator **out);
+void remesh_locator_destroy(RemeshLocator **loc);
+
+/* Where point p lies: the tet and its barycentric coordinates.  A point outside every tet is
+ * snapped to the nearest tet within snap (m): its coordinates clamped to the tet; *dist is then
+ * the distance moved (0 inside).  Returns 0 found, 1 farther than snap. */
+int remesh_locate(const RemeshLocator *loc, const double p[3], double snap, int64_t *tet,
+                  double bary[4], double *dist);
+
+/* Value of a node field (ncomp per node) at a located point. */
+void remesh_interpolate(const RemeshLocator *loc, int64_t tet, const double bary[4],
+                        const double *field, int ncomp, double *out);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,15 @@
+# Tests of the remesh plugin (CGAL), through the public scene API (suite 'plugins').  Each runs
+# in well under 30 s on two shared cores; all are deterministic (fixed meshes, fixed seed).
+remesh_tests = {
+  'transfer': 'test_remesh_transfer.c',
+  'geometry': 'test_remesh_geometry.c',
+  'cases': 'test_remesh_cases.c',
+}
+foreach name, src : remesh_tests
+  if not fs.exists(src)
+    continue
+  endif
+  exe = executable('test_remesh_' + name, src, dependencies: [wear_dep, m_dep])
+  test('remesh_' + name, exe, env: test_env, suite: 'plugins', timeout: 60,
+    depends: [wear_plugin_remesh])
+endforeach
