@@ -15,6 +15,7 @@ pywear_py_files = [
   'materials.py',
   'mesh.py',
   'particles.py',
+  'quench.py',
   'registry.py',
   'scene.py',
   'scenefile.py',
