@@ -25,6 +25,7 @@ wear_sources = files(
   'src/mesh_generate.c',
   'src/mesh_quality.c',
   'src/field.c',
+  'src/geometry.c',
   'src/particles.c',
   'src/surface.c',
   'src/material.c',

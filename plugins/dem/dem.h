@@ -172,10 +172,6 @@ typedef struct DemMeshHit {
 int dem_mesh_candidates(DemMeshCand *mc, DemSurface *surfs, int nsurf, const DemCells *cells,
                         int64_t n, const double *x, const double *r, double skin);
 void dem_mesh_candidates_free(DemMeshCand *mc);
-/* Closest point on triangle (a, b, c) to p; feature 0 face, 1 edge (ea, eb corner indices
- * 0..2), 2 vertex (ea). */
-void dem_closest_on_triangle(const double p[3], const double a[3], const double b[3],
-                             const double c[3], double q[3], int *feature, int *ea, int *eb);
 /* The contacts of a particle with the candidate triangles, with duplicates across shared
  * edges and vertices removed: at most cap hits into hits; returns the count. */
 int dem_mesh_hits(const DemSurface *surfs, const DemMeshCand *mc, int64_t i, const double p[3],

@@ -22,65 +22,6 @@
 
 #define DEM_SHADOW_SIN 8.726535498373935e-3 /* sin(0.5 deg) */
 
-void dem_closest_on_triangle(const double p[3], const double a[3], const double b[3],
-                             const double c[3], double q[3], int *feature, int *ea, int *eb) {
-  double ab[3], ac[3], ap[3], bp[3], cp[3];
-  for (int k = 0; k < 3; k++) {
-    ab[k] = b[k] - a[k];
-    ac[k] = c[k] - a[k];
-    ap[k] = p[k] - a[k];
-    bp[k] = p[k] - b[k];
-    cp[k] = p[k] - c[k];
-  }
-  double d1 = dem_dot(ab, ap), d2 = dem_dot(ac, ap);
-  if (d1 <= 0 && d2 <= 0) {
-    memcpy(q, a, 3 * sizeof *q);
-    *feature = 2, *ea = 0, *eb = 0;
-    return;
-  }
-  double d3 = dem_dot(ab, bp), d4 = dem_dot(ac, bp);
-  if (d3 >= 0 && d4 <= d3) {
-    memcpy(q, b, 3 * sizeof *q);
-    *feature = 2, *ea = 1, *eb = 1;
-    return;
-  }
-  double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
-    double v = d1 / (d1 - d3);
-    for (int k = 0; k < 3; k++)
-      q[k] = a[k] + v * ab[k];
-    *feature = 1, *ea = 0, *eb = 1;
-    return;
-  }
-  double d5 = dem_dot(ab, cp), d6 = dem_dot(ac, cp);
-  if (d6 >= 0 && d5 <= d6) {
-    memcpy(q, c, 3 * sizeof *q);
-    *feature = 2, *ea = 2, *eb = 2;
-    return;
-  }
-  double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
-    double w = d2 / (d2 - d6);
-    for (int k = 0; k < 3; k++)
-      q[k] = a[k] + w * ac[k];
-    *feature = 1, *ea = 0, *eb = 2;
-    return;
-  }
-  double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
-    double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-    for (int k = 0; k < 3; k++)
-      q[k] = b[k] + w * (c[k] - b[k]);
-    *feature = 1, *ea = 1, *eb = 2;
-    return;
-  }
-  double denom = 1.0 / (va + vb + vc);
-  double v = vb * denom, w = vc * denom;
-  for (int k = 0; k < 3; k++)
-    q[k] = a[k] + ab[k] * v + ac[k] * w;
-  *feature = 0, *ea = 0, *eb = 0;
-}
-
 void dem_mesh_candidates_free(DemMeshCand *mc) {
   free(mc->tri);
   free(mc->surf);
@@ -92,7 +33,7 @@ static double dist2_to_tri(const DemSurface *s, int64_t t, const double p[3]) {
   const int64_t *tri = s->tris + 3 * t;
   double q[3];
   int f, a, b;
-  dem_closest_on_triangle(p, s->x + 3 * tri[0], s->x + 3 * tri[1], s->x + 3 * tri[2], q, &f, &a,
+  wear_closest_point_triangle(p, s->x + 3 * tri[0], s->x + 3 * tri[1], s->x + 3 * tri[2], q, &f, &a,
                           &b);
   double d[3] = {p[0] - q[0], p[1] - q[1], p[2] - q[2]};
   return dem_dot(d, d);
@@ -224,7 +165,7 @@ int dem_mesh_hits(const DemSurface *surfs, const DemMeshCand *mc, int64_t i, con
     const int64_t *tri = S->tris + 3 * t;
     DemMeshHit h;
     int ea, eb;
-    dem_closest_on_triangle(p, S->x + 3 * tri[0], S->x + 3 * tri[1], S->x + 3 * tri[2], h.q,
+    wear_closest_point_triangle(p, S->x + 3 * tri[0], S->x + 3 * tri[1], S->x + 3 * tri[2], h.q,
                             &h.feature, &ea, &eb);
     double d[3] = {p[0] - h.q[0], p[1] - h.q[1], p[2] - h.q[2]};
     double d2 = dem_dot(d, d);

@@ -7,7 +7,7 @@
 #include <string.h>
 
 #include "remesh.h"
-#include "wear/wear.h"
+#include "wear/plugin.h"
 
 typedef struct Node {
   double lo[3], hi[3];
@@ -176,60 +176,6 @@ static void barycentric(const double *c[4], const double x[3], double bary[4]) {
 }
 
 /* Closest point to p on triangle abc (Ericson, Real-Time Collision Detection 5.1.5). */
-static void closest_on_triangle(const double p[3], const double a[3], const double b[3],
-                                const double c[3], double out[3]) {
-  double ab[3], ac[3], ap[3], bp[3], cp[3];
-  for (int k = 0; k < 3; k++) {
-    ab[k] = b[k] - a[k];
-    ac[k] = c[k] - a[k];
-    ap[k] = p[k] - a[k];
-    bp[k] = p[k] - b[k];
-    cp[k] = p[k] - c[k];
-  }
-#define DOT(u, v) ((u)[0] * (v)[0] + (u)[1] * (v)[1] + (u)[2] * (v)[2])
-  double d1 = DOT(ab, ap), d2 = DOT(ac, ap);
-  if (d1 <= 0 && d2 <= 0) {
-    memcpy(out, a, 3 * sizeof(double));
-    return;
-  }
-  double d3 = DOT(ab, bp), d4 = DOT(ac, bp);
-  if (d3 >= 0 && d4 <= d3) {
-    memcpy(out, b, 3 * sizeof(double));
-    return;
-  }
-  double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
-    double v = d1 / (d1 - d3);
-    for (int k = 0; k < 3; k++)
-      out[k] = a[k] + v * ab[k];
-    return;
-  }
-  double d5 = DOT(ab, cp), d6 = DOT(ac, cp);
-  if (d6 >= 0 && d5 <= d6) {
-    memcpy(out, c, 3 * sizeof(double));
-    return;
-  }
-  double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
-    double w = d2 / (d2 - d6);
-    for (int k = 0; k < 3; k++)
-      out[k] = a[k] + w * ac[k];
-    return;
-  }
-  double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
-    double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-    for (int k = 0; k < 3; k++)
-      out[k] = b[k] + w * (c[k] - b[k]);
-    return;
-  }
-  double denom = 1.0 / (va + vb + vc);
-  double v = vb * denom, w = vc * denom;
-  for (int k = 0; k < 3; k++)
-    out[k] = a[k] + ab[k] * v + ac[k] * w;
-#undef DOT
-}
-
 static double box_dist2(const double lo[3], const double hi[3], const double p[3]) {
   double s = 0;
   for (int d = 0; d < 3; d++) {
@@ -304,7 +250,9 @@ int remesh_locate(const RemeshLocator *L, const double p[3], double snap, int64_
       corners(L, t, c);
       for (int f = 0; f < 4; f++) {
         double q[3];
-        closest_on_triangle(p, c[fn[f][0]], c[fn[f][1]], c[fn[f][2]], q);
+        int feature, ea, eb;
+        wear_closest_point_triangle(p, c[fn[f][0]], c[fn[f][1]], c[fn[f][2]], q, &feature, &ea,
+                                    &eb);
         double d2 = (q[0] - p[0]) * (q[0] - p[0]) + (q[1] - p[1]) * (q[1] - p[1]) +
                     (q[2] - p[2]) * (q[2] - p[2]);
         if (d2 < best_d2 || (d2 == best_d2 && best >= 0 && t < best)) {

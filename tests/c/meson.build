@@ -9,6 +9,7 @@ core_tests = {
   'scene': 'test_scene.c',
   'hdf5': 'test_hdf5.c',
   'checkpoint_kill': 'test_checkpoint_kill.c',
+  'geometry': 'test_geometry.c',
 }
 foreach name, src : core_tests
   exe = executable('test_' + name, src,

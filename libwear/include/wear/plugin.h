@@ -76,6 +76,13 @@ void wear_effect_log(WearEffect *e, int level, const char *fmt, ...)
 #endif
     ;
 
+/* Closest point q on triangle (a, b, c) to p.  feature: 0 the face, 1 an edge (vertices ea,
+ * eb in 0..2), 2 a vertex (ea = eb = its index).  Used by the DEM's mesh contacts and the
+ * remesher's snapping of nodes that fall just outside the old mesh. */
+void wear_closest_point_triangle(const double p[3], const double a[3], const double b[3],
+                                 const double c[3], double q[3], int *feature, int *ea,
+                                 int *eb);
+
 #ifdef __cplusplus
 }
 #endif
