@@ -63,8 +63,11 @@ plugin_deps_found = {
   'dem': [not get_option('dem').disabled(), '-Ddem=enabled'],
   'archard': [not get_option('archard').disabled(), '-Darchard=enabled'],
   'remesh': [cgal_found, '-Dremesh=enabled (needs libcgal-dev and a C++17 compiler)'],
+  # tool builders and mesh import; links the remesh plugin's Mesh_3 library, so it comes after
+  'geometry': [cgal_found and not get_option('geometry').disabled(),
+               '-Dgeometry=enabled -Dremesh=enabled (needs libcgal-dev and a C++17 compiler)'],
 }
-plugin_issue = {'quench': 3, 'elastic': 4, 'dem': 5, 'archard': 6, 'remesh': 7}
+plugin_issue = {'quench': 3, 'elastic': 4, 'dem': 5, 'archard': 6, 'remesh': 7, 'geometry': 7}
 known_plugins = {'probe': 'built', 'fill': 'built', 'decay': 'built'}
 unbuilt_text = []
 foreach name, found_how : plugin_deps_found
