@@ -68,7 +68,7 @@ plugin_deps_found = {
                '-Dgeometry=enabled -Dremesh=enabled (needs libcgal-dev and a C++17 compiler)'],
 }
 plugin_issue = {'quench': 3, 'elastic': 4, 'dem': 5, 'archard': 6, 'remesh': 7, 'geometry': 7}
-known_plugins = {'probe': 'built', 'fill': 'built', 'decay': 'built'}
+known_plugins = {'probe': 'built', 'fill': 'built', 'decay': 'built', 'snapshot': 'built'}
 unbuilt_text = []
 foreach name, found_how : plugin_deps_found
   if not fs.exists('plugins' / name / 'meson.build')

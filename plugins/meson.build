@@ -7,12 +7,12 @@ plugin_kwargs = {
   'install_rpath': wheel ? '$ORIGIN/..' : get_option('prefix') / get_option('libdir'),
 }
 plugin_build_dirs = []
-foreach name : ['probe', 'fill', 'decay']
+foreach name : ['probe', 'fill', 'decay', 'snapshot']
   subdir(name)
   plugin_build_dirs += meson.current_build_dir() / name
 endforeach
 foreach name, why : known_plugins
-  if why == 'built' and name not in ['probe', 'fill', 'decay']
+  if why == 'built' and name not in ['probe', 'fill', 'decay', 'snapshot']
     subdir(name)
     plugin_build_dirs += meson.current_build_dir() / name
   endif
