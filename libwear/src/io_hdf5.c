@@ -22,8 +22,10 @@
  * HDF5's automatic error printing is switched off around every call here (and restored), and
  * its failures become WEAR_ERR_IO (writing) or WEAR_ERR_FORMAT (reading) naming the file, the
  * object and HDF5's innermost reason. */
+#include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <signal.h>
 #include <inttypes.h>
 #include <limits.h>
 #include <stdint.h>
@@ -83,6 +85,61 @@ int wear_io_fsync_dir(const char *path) {
     err = errno;
   close(fd);
   return err;
+}
+
+/* A writer killed between creating "<file>.tmp-<pid>" and renaming it leaves the temporary
+ * behind.  Remove those whose pid is not a live process: a live one may be another process
+ * writing the same file right now (kill(pid, 0) answers EPERM for another user's, which is
+ * alive too).  Our own pid counts as stale: a save in this process removes its temporary before
+ * returning, so one with our pid was left by a dead process whose pid we were given since.
+ * Files written on another host through a shared filesystem cannot be told apart: their pids
+ * mean nothing here, so only use this where one machine writes. */
+int wear_file_remove_stale_temporaries(WearCtx *ctx, const char *path, int *removed) {
+  if (removed)
+    *removed = 0;
+  if (!ctx)
+    return WEAR_ERR_ARGUMENT;
+  WEAR_CHECK(ctx, path && path[0], WEAR_ERR_ARGUMENT, "file path is NULL or empty");
+  char dir[4096];
+  const char *slash = strrchr(path, '/');
+  const char *base = slash ? slash + 1 : path;
+  size_t nbase = strlen(base);
+  int n = 0;
+  DIR *d = dir_of(path, dir, sizeof dir) == 0 ? opendir(dir) : NULL;
+  if (!d) /* nothing to clean where nothing can be listed; the save itself reports the dir */
+    return WEAR_OK;
+  for (struct dirent *ent; (ent = readdir(d)) != NULL;) {
+    const char *name = ent->d_name;
+    if (strncmp(name, base, nbase) != 0 || strncmp(name + nbase, ".tmp-", 5) != 0)
+      continue;
+    const char *digits = name + nbase + 5;
+    char *end = NULL;
+    errno = 0;
+    long pid = strtol(digits, &end, 10);
+    if (digits[0] < '1' || digits[0] > '9' || *end != '\0' || errno || pid <= 0 ||
+        pid > (long)INT_MAX)
+      continue; /* not a temporary of ours */
+    if (pid != (long)getpid() && (kill((pid_t)pid, 0) == 0 || errno != ESRCH))
+      continue; /* alive (or not ours to judge): may be writing now */
+    char full[8192];
+    struct stat st;
+    snprintf(full, sizeof full, "%s/%s", dir, name);
+    if (lstat(full, &st) != 0 || !S_ISREG(st.st_mode))
+      continue;
+    if (unlink(full) == 0) {
+      n++;
+      wear_log(ctx, WEAR_LOG_INFO, "removed '%s', left by process %ld that no longer runs",
+               full, pid);
+    } else {
+      wear_log(ctx, WEAR_LOG_WARNING, "cannot remove the stale temporary '%s': %s", full,
+               strerror(errno));
+    }
+  }
+  closedir(d);
+  if (removed)
+    *removed = n;
+  wear_ctx_ok(ctx);
+  return WEAR_OK;
 }
 
 /* Close any HDF5 id by its kind; leaves -1 behind so cleanup code may call it twice. */
@@ -733,6 +790,7 @@ static int save_file(WearScene *scene, const char *path, int checkpoint) {
   /* a missing directory fails before any work */
   char dir[4096];
   struct stat st;
+  WEAR_CALL(wear_file_remove_stale_temporaries(ctx, path, NULL));
   int err = dir_of(path, dir, sizeof dir);
   if (!err && stat(dir, &st) != 0)
     err = errno;

@@ -189,7 +189,12 @@ int wear_xdmf_write(WearScene *scene, const char *h5path) {
   snprintf(tmp, len + 40, "%s.tmp-%ld", path, (long)getpid());
   const char *slash = strrchr(h5path, '/');
 
-  int rc = WEAR_OK;
+  int rc = wear_file_remove_stale_temporaries(ctx, path, NULL);
+  if (rc) {
+    free(path);
+    free(tmp);
+    return rc;
+  }
   Xdmf x = {fopen(tmp, "w"), slash ? slash + 1 : h5path};
   if (!x.f) {
     rc = WEAR_ERROR(ctx, WEAR_ERR_IO, "cannot create '%s': %s", tmp, strerror(errno));

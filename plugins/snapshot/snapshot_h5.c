@@ -212,6 +212,10 @@ static void write_surfaces(Writer *w, WearScene *scene, hid_t file, double t) {
 int snapshot_write_h5(WearEffect *e, WearScene *scene, const char *h5path, int64_t index,
                       double t, int64_t step) {
   Writer w = {e, h5path, WEAR_OK};
+  /* temporaries of this file that a killed run left (a restart writes the same names again) */
+  int rc = wear_file_remove_stale_temporaries(wear_effect_ctx(e), h5path, NULL);
+  if (rc)
+    return rc;
   size_t len = strlen(h5path) + 32;
   char *tmp = malloc(len);
   if (!tmp)
@@ -249,7 +253,7 @@ int snapshot_write_h5(WearEffect *e, WearScene *scene, const char *h5path, int64
     fail(&w, "cannot close", tmp);
   H5Eclear2(H5E_DEFAULT);
   H5Eset_auto2(H5E_DEFAULT, old_fn, old_data);
-  int rc = w.rc;
+  rc = w.rc;
   if (rc)
     unlink(tmp);
   else

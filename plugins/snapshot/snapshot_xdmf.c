@@ -193,6 +193,9 @@ int snapshot_commit(WearEffect *e, const char *tmp, const char *path) {
 
 int snapshot_write_index(WearEffect *e, const char *path, int64_t count,
                          char *const *grids) {
+  int rc = wear_file_remove_stale_temporaries(wear_effect_ctx(e), path, NULL);
+  if (rc)
+    return rc;
   size_t len = strlen(path) + 32;
   char *tmp = malloc(len);
   if (!tmp)
@@ -200,7 +203,7 @@ int snapshot_write_index(WearEffect *e, const char *path, int64_t count,
   snprintf(tmp, len, "%s.tmp-%ld", path, (long)getpid());
   FILE *f = fopen(tmp, "w");
   if (!f) {
-    int rc = wear_effect_error(e, WEAR_ERR_IO, "cannot create '%s': %s", tmp, strerror(errno));
+    rc = wear_effect_error(e, WEAR_ERR_IO, "cannot create '%s': %s", tmp, strerror(errno));
     free(tmp);
     return rc;
   }
@@ -217,7 +220,6 @@ int snapshot_write_index(WearEffect *e, const char *path, int64_t count,
     err = errno ? errno : EIO;
   if (fclose(f) != 0 && !err)
     err = errno ? errno : EIO;
-  int rc = WEAR_OK;
   if (err) {
     unlink(tmp);
     rc = wear_effect_error(e, WEAR_ERR_IO, "cannot write '%s': %s", tmp, strerror(err));

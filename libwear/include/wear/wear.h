@@ -368,6 +368,12 @@ int wear_scene_save(WearScene *scene, const char *path);
 int wear_scene_checkpoint(WearScene *scene, const char *path);
 /* Read a file written by save or checkpoint into a new scene (not set up). */
 int wear_scene_load(WearCtx *ctx, const char *path, WearScene **out);
+/* Remove the "<path>.tmp-<pid>" files beside path that a writer killed mid-save left behind:
+ * those whose process no longer runs (one of a live process may be a save in progress).  Save,
+ * checkpoint and the XDMF sidecar call it for their own file first; *removed (may be NULL)
+ * counts the files removed.  Pids only mean something on this machine: do not point it at a
+ * directory that other hosts write into. */
+int wear_file_remove_stale_temporaries(WearCtx *ctx, const char *path, int *removed);
 
 #ifdef __cplusplus
 }

@@ -3,6 +3,7 @@
 snapshot_tests = {
   'series': 'test_snapshot_series.c',
   'restart': 'test_snapshot_restart.c',
+  'stale_temporaries': 'test_stale_temporaries.c',
 }
 foreach name, src : snapshot_tests
   if not fs.exists(src)
