@@ -574,6 +574,12 @@ static int write_meta(Io *io, WearScene *scene, int checkpoint) {
       rc = write_attr_string(io, ei, "instance", e->instance, obj);
     if (!rc)
       rc = write_attr_string(io, ei, "plugin", e->plugin, obj);
+    /* the version of the module that ran it; "" for an effect never set up in this process */
+    if (!rc)
+      rc = write_attr_string(io, ei, "plugin_version",
+                             e->module && e->module->desc->version ? e->module->desc->version
+                                                                   : "",
+                             obj);
     if (!rc)
       rc = write_attr_string(io, ei, "params", params ? params : "", obj);
     if (!rc)
@@ -1908,4 +1914,158 @@ done:
   *out = scene;
   wear_ctx_ok(ctx);
   return WEAR_OK;
+}
+
+/* ---- /meta without the scene: wear_file_meta, wear_file_meta_effect ---------------------- */
+
+/* Copy a string read from the file into a fixed buffer; longer than it fits is a format error,
+ * not a silent truncation. */
+static int copy_text(Io *io, const char *text, char *dst, size_t size, const char *what) {
+  if (strlen(text) >= size)
+    return WEAR_ERROR(io->ctx, WEAR_ERR_FORMAT, "'%s': %s is %zu characters, at most %zu",
+                      io->path, what, strlen(text), size - 1);
+  wear_strlcpy(dst, text, size);
+  return WEAR_OK;
+}
+
+/* Open path read-only and its /meta (format checked, as wear_scene_load does); the caller
+ * closes *meta and io->file, and ends q. */
+static int meta_open(WearCtx *ctx, const char *path, Io *io, Quiet *q, hid_t *meta,
+                     int *checkpoint) {
+  *meta = -1;
+  io->ctx = ctx;
+  io->path = path;
+  io->file = -1;
+  quiet_begin(q); /* first: meta_close ends it on every path */
+  struct stat st;
+  if (stat(path, &st) != 0)
+    return WEAR_ERROR(ctx, WEAR_ERR_IO, "cannot open '%s': %s", path, strerror(errno));
+  if (S_ISDIR(st.st_mode))
+    return WEAR_ERROR(ctx, WEAR_ERR_IO, "cannot open '%s': it is a directory", path);
+  int fd = open(path, O_RDONLY);
+  if (fd < 0)
+    return WEAR_ERROR(ctx, WEAR_ERR_IO, "cannot open '%s': %s", path, strerror(errno));
+  close(fd);
+  if (H5Fis_hdf5(path) <= 0)
+    return WEAR_ERROR(ctx, WEAR_ERR_FORMAT, "'%s' is not an HDF5 file (no HDF5 signature)", path);
+  hid_t fapl = strong_fapl();
+  if (fapl < 0)
+    return H5_ERR(io, WEAR_ERR_IO, "cannot prepare to read the file", "");
+  io->file = H5Fopen(path, H5F_ACC_RDONLY, fapl);
+  h5close(&fapl);
+  if (io->file < 0)
+    return H5_ERR(io, WEAR_ERR_FORMAT, "cannot be opened as HDF5 (truncated or corrupt?)", "");
+  return read_meta_header(io, meta, checkpoint);
+}
+
+static int meta_close(Io *io, hid_t *meta, const Quiet *q, int rc) {
+  h5close(meta);
+  if (io->file >= 0 && H5Fclose(io->file) < 0 && !rc)
+    rc = H5_ERR(io, WEAR_ERR_FORMAT, "cannot close the file", "");
+  io->file = -1;
+  quiet_end(q);
+  if (!rc)
+    wear_ctx_ok(io->ctx);
+  return rc;
+}
+
+int wear_file_meta(WearCtx *ctx, const char *path, WearFileMeta *out) {
+  if (!ctx)
+    return WEAR_ERR_ARGUMENT;
+  WEAR_CHECK(ctx, out, WEAR_ERR_ARGUMENT, "out is NULL");
+  memset(out, 0, sizeof *out);
+  WEAR_CHECK(ctx, path && path[0], WEAR_ERR_ARGUMENT, "file path is NULL or empty");
+  Io io;
+  Quiet q;
+  hid_t meta = -1, eg = -1;
+  int checkpoint = 0;
+  char *text = NULL;
+  int rc = meta_open(ctx, path, &io, &q, &meta, &checkpoint);
+  /* read_meta_header checked format and kind: recorded as the file says */
+  static const char *const keys[] = {"format", "wear_version", "hdf5_version"};
+  char *const dst[] = {out->format, out->wear_version, out->hdf5_version};
+  const size_t size[] = {sizeof out->format, sizeof out->wear_version,
+                         sizeof out->hdf5_version};
+  for (int i = 0; !rc && i < 3; i++) {
+    char what[64];
+    snprintf(what, sizeof what, "/meta %s", keys[i]);
+    rc = read_attr_string(&io, meta, keys[i], "/meta", 0, &text);
+    if (!rc)
+      rc = copy_text(&io, text, dst[i], size[i], what);
+    free(text);
+    text = NULL;
+  }
+  if (!rc) {
+    /* a file from before the kind was recorded is an output */
+    rc = read_attr_string(&io, meta, "kind", "/meta", 0, &text);
+    if (!rc)
+      rc = copy_text(&io, text, out->kind, sizeof out->kind, "/meta kind");
+    free(text);
+  }
+  if (!rc)
+    rc = read_attr_numbers(&io, meta, "steps", "/meta", 0, H5T_INTEGER, H5T_NATIVE_INT64, 1,
+                           &out->steps);
+  if (!rc)
+    rc = open_group(&io, meta, "effects", "/meta/effects", 0, &eg);
+  if (!rc && eg >= 0) {
+    H5G_info_t info;
+    if (H5Gget_info(eg, &info) < 0)
+      rc = H5_ERR(&io, WEAR_ERR_FORMAT, "cannot read the group", "/meta/effects");
+    else if (info.nlinks > MAX_CHILDREN)
+      rc = WEAR_ERROR(ctx, WEAR_ERR_FORMAT, "'%s': /meta/effects claims %llu members", path,
+                      (unsigned long long)info.nlinks);
+    else
+      out->neffects = (int)info.nlinks;
+  }
+  h5close(&eg);
+  rc = meta_close(&io, &meta, &q, rc);
+  if (rc)
+    memset(out, 0, sizeof *out);
+  return rc;
+}
+
+int wear_file_meta_effect(WearCtx *ctx, const char *path, int index, WearFileEffectMeta *out) {
+  if (!ctx)
+    return WEAR_ERR_ARGUMENT;
+  WEAR_CHECK(ctx, out, WEAR_ERR_ARGUMENT, "out is NULL");
+  memset(out, 0, sizeof *out);
+  WEAR_CHECK(ctx, path && path[0], WEAR_ERR_ARGUMENT, "file path is NULL or empty");
+  Io io;
+  Quiet q;
+  hid_t meta = -1, eg = -1, ei = -1;
+  int checkpoint = 0;
+  char name[16], obj[64], *text = NULL;
+  int rc = meta_open(ctx, path, &io, &q, &meta, &checkpoint);
+  if (!rc)
+    rc = open_group(&io, meta, "effects", "/meta/effects", 0, &eg);
+  H5G_info_t info;
+  memset(&info, 0, sizeof info);
+  if (!rc && eg >= 0 && H5Gget_info(eg, &info) < 0)
+    rc = H5_ERR(&io, WEAR_ERR_FORMAT, "cannot read the group", "/meta/effects");
+  if (!rc && (index < 0 || (hsize_t)index >= info.nlinks))
+    rc = WEAR_ERROR(ctx, WEAR_ERR_RANGE, "'%s': effect index %d is out of range: the file "
+                    "records %llu effect(s)", path, index, (unsigned long long)info.nlinks);
+  snprintf(name, sizeof name, "%d", index);
+  snprintf(obj, sizeof obj, "/meta/effects/%d", index);
+  if (!rc)
+    rc = open_group(&io, eg, name, obj, 1, &ei);
+  static const char *const keys[] = {"instance", "plugin", "plugin_version"};
+  char *const dst[] = {out->instance, out->plugin, out->plugin_version};
+  const size_t size[] = {sizeof out->instance, sizeof out->plugin, sizeof out->plugin_version};
+  for (int i = 0; !rc && i < 3; i++) {
+    char what[96];
+    snprintf(what, sizeof what, "%s %s", obj, keys[i]);
+    /* instance and plugin are always there; plugin_version only from files that record it */
+    rc = read_attr_string(&io, ei, keys[i], obj, i < 2, &text);
+    if (!rc)
+      rc = copy_text(&io, text, dst[i], size[i], what);
+    free(text);
+    text = NULL;
+  }
+  h5close(&ei);
+  h5close(&eg);
+  rc = meta_close(&io, &meta, &q, rc);
+  if (rc)
+    memset(out, 0, sizeof *out);
+  return rc;
 }

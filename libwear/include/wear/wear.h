@@ -375,6 +375,25 @@ int wear_scene_load(WearCtx *ctx, const char *path, WearScene **out);
  * directory that other hosts write into. */
 int wear_file_remove_stale_temporaries(WearCtx *ctx, const char *path, int *removed);
 
+/* What a saved file's /meta says about how it was written, read without loading the scene
+ * (strings as recorded, NUL-terminated; one longer than its buffer is WEAR_ERR_FORMAT). */
+typedef struct WearFileMeta {
+  char format[32];       /* "libwear-1" */
+  char kind[16];         /* "output" or "checkpoint" ("" in a file that predates it) */
+  char wear_version[32]; /* the libwear that wrote it */
+  char hdf5_version[32]; /* the HDF5 it was written with */
+  int64_t steps;         /* outer steps the scene had taken */
+  int neffects;          /* entries for wear_file_meta_effect */
+} WearFileMeta;
+typedef struct WearFileEffectMeta {
+  char instance[64];
+  char plugin[64];
+  char plugin_version[32]; /* "" when the file does not record it (effect never set up) */
+} WearFileEffectMeta;
+int wear_file_meta(WearCtx *ctx, const char *path, WearFileMeta *out);
+/* Effect index (0 .. neffects-1, execution order) of the file's /meta/effects. */
+int wear_file_meta_effect(WearCtx *ctx, const char *path, int index, WearFileEffectMeta *out);
+
 #ifdef __cplusplus
 }
 #endif

@@ -4,6 +4,7 @@ snapshot_tests = {
   'series': 'test_snapshot_series.c',
   'restart': 'test_snapshot_restart.c',
   'stale_temporaries': 'test_stale_temporaries.c',
+  'file_meta': 'test_file_meta.c',
 }
 foreach name, src : snapshot_tests
   if not fs.exists(src)
