@@ -64,6 +64,22 @@ def _stats(view):
     return f"min {finite.min():.6g} max {finite.max():.6g}"
 
 
+def _meta_line(path):
+    """The versions line of a saved file's /meta, read by the library (wear_file_meta), so
+    `show` needs no h5py.  Keys the file does not record are left out."""
+    from pywear._context import _cpath, context, ffi, lib
+    from pywear.errors import _check
+    ctx = context()
+    meta = ffi.new("WearFileMeta *")
+    _check(ctx, lib.wear_file_meta(ctx.ptr, _cpath(path), meta))
+    attrs = {}
+    for key in ("wear_version", "hdf5_version", "format", "kind"):
+        value = ffi.string(getattr(meta, key)).decode("utf-8", "replace")
+        if value:
+            attrs[key] = value
+    return "meta: " + ", ".join(f"{k} {v}" for k, v in attrs.items())
+
+
 def _cmd_show(args):
     import pywear
     path = args.file
@@ -103,22 +119,7 @@ def _cmd_show(args):
                      + "".join(f"\n  {n}: {s.node_count} nodes, {s.tri_count} triangles"
                                for n, s in surfaces.items()))
         lines.append(f"steps: {scene.step_count}")
-    # /meta attributes the C API does not expose; read after the library closed the file
-    # (h5py carries its own HDF5: never have both open at once).
-    try:
-        import h5py
-    except ImportError:
-        lines.append("meta: (install h5py to show versions)")
-    else:
-        with h5py.File(path, "r") as f:
-            meta = f.get("meta")
-            if meta is not None:
-                attrs = {}
-                for key in ("wear_version", "hdf5_version", "format", "kind"):
-                    if key in meta.attrs:
-                        v = meta.attrs[key]
-                        attrs[key] = v.decode() if isinstance(v, bytes) else str(v)
-                lines.append("meta: " + ", ".join(f"{k} {v}" for k, v in attrs.items()))
+    lines.append(_meta_line(path))
     print("\n".join(lines))
     return 0
 
