@@ -191,3 +191,67 @@ def test_show_reads_meta_without_h5py(tmp_path, demo_text, subprocess_env):
                        text=True, timeout=120)
     assert r.returncode == 0, r.stderr
     assert expected in r.stdout.splitlines()
+
+
+# Run by ParaView's own Python: open the index with the Xdmf3 reader (the one ParaView picks
+# for .xdmf), go to the last time and print, as JSON, the times and every block's name, point
+# and cell counts, array names and point coordinates.
+_PARAVIEW_SCRIPT = r"""
+import json, sys
+from paraview import servermanager
+from paraview.simple import Xdmf3ReaderT
+r = Xdmf3ReaderT(FileName=[sys.argv[1]])
+r.UpdatePipelineInformation()
+times = list(r.TimestepValues)
+r.UpdatePipeline(times[-1])
+data = servermanager.Fetch(r)
+blocks = {}
+it = data.NewIterator()
+it.InitTraversal()
+while not it.IsDoneWithTraversal():
+    b = it.GetCurrentDataObject()
+    name = it.GetCurrentMetaData().Get(data.NAME())
+    pts = b.GetPoints().GetData()
+    blocks[name] = {
+        "points": [list(pts.GetTuple(i)) for i in range(b.GetNumberOfPoints())],
+        "cells": b.GetNumberOfCells(),
+        "point_arrays": sorted(b.GetPointData().GetArrayName(i)
+                               for i in range(b.GetPointData().GetNumberOfArrays())),
+        "cell_arrays": sorted(b.GetCellData().GetArrayName(i)
+                              for i in range(b.GetCellData().GetNumberOfArrays())),
+    }
+    it.GoToNextItem()
+print("RESULT " + json.dumps({"times": times, "blocks": blocks}))
+"""
+
+
+@needs_dem
+@pytest.mark.skipif(not __import__("shutil").which("pvpython"), reason="ParaView not installed")
+def test_paraview_opens_the_series(tmp_path):
+    import json
+    prefix = tmp_path / "run"
+    with _scene(prefix) as s:
+        s.setup()
+        s.run(STEPS)
+        surface_fields = sorted(n for n in s.fields if s.field_info(n)["location"] == "surface")
+    script = tmp_path / "open.py"
+    script.write_text(_PARAVIEW_SCRIPT)
+    r = subprocess.run(["pvpython", "--force-offscreen-rendering", str(script),
+                        str(tmp_path / "run.xdmf")], capture_output=True, text=True,
+                       timeout=300)
+    assert r.returncode == 0, r.stderr
+    line = [ln for ln in r.stdout.splitlines() if ln.startswith("RESULT ")]
+    assert line, r.stdout + r.stderr
+    got = json.loads(line[0][len("RESULT "):])
+    assert got["times"] == [_clock(k) for k in (0, 3, 5, 8, 10)]
+    blocks = {name.split("[")[0]: b for name, b in got["blocks"].items()}   # "particles[4]"
+    assert sorted(blocks) == ["particles", "tool"]
+    with h5py.File(tmp_path / "run_000004.h5", "r") as f:
+        # json carries doubles by repr: what ParaView holds, bit for bit
+        assert np.array_equal(np.array(blocks["particles"]["points"]),
+                              f["particles/position"][()])
+        assert np.array_equal(np.array(blocks["tool"]["points"]), f["surfaces/tool/nodes"][()])
+    assert blocks["particles"]["cells"] == 125 and blocks["tool"]["cells"] == 2
+    assert blocks["particles"]["point_arrays"] == sorted(
+        ["velocity", "omega", "force", "torque", "radius", "mass", "material", "id"])
+    assert blocks["tool"]["cell_arrays"] == sorted(["region"] + surface_fields)
