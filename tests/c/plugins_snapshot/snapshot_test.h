@@ -2,8 +2,10 @@
  * fields on both and a time effect; and reading a snapshot file back with HDF5's C API. */
 #ifndef WEAR_SNAPSHOT_TEST_H
 #define WEAR_SNAPSHOT_TEST_H
+#include <dirent.h>
 #include <hdf5.h>
 #include <limits.h>
+#include <unistd.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -25,6 +27,25 @@ static inline void snap_tmpdir(char *dir, size_t size, const char *tag) {
     perror("mkdtemp");
     exit(1);
   }
+}
+
+/* Remove a test directory and the files in it (the tests make no subdirectories); kept when
+ * SNAPSHOT_TEST_KEEP is set, to look at the files. */
+static inline void snap_rmdir(const char *dir) {
+  if (getenv("SNAPSHOT_TEST_KEEP"))
+    return;
+  DIR *d = opendir(dir);
+  if (!d)
+    return;
+  char path[PATH_MAX + 256];
+  for (struct dirent *ent; (ent = readdir(d)) != NULL;) {
+    if (!strcmp(ent->d_name, ".") || !strcmp(ent->d_name, ".."))
+      continue;
+    snprintf(path, sizeof path, "%s/%s", dir, ent->d_name);
+    unlink(path);
+  }
+  closedir(d);
+  rmdir(dir);
 }
 
 /* Particles with distinct, non-round values in every array, a surface 'tool' (two triangles)

@@ -99,5 +99,6 @@ int main(void) {
   CHECK_FAILS(ctx, wear_file_meta(ctx, "", &m), WEAR_ERR_ARGUMENT, "empty");
   wear_scene_destroy(&s);
   wear_ctx_destroy(&ctx);
+  snap_rmdir(dir);
   CHECK_DONE();
 }

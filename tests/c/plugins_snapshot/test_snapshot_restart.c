@@ -68,6 +68,7 @@ static void test_restart(void) {
   free(resumed);
   wear_scene_destroy(&r);
   wear_ctx_destroy(&ctx);
+  snap_rmdir(dir);
 }
 
 #define BIG 30000 /* particles: 30000 x 20 values x 8 bytes = 4.8 MB per snapshot */
@@ -153,6 +154,7 @@ static void test_kill(void) {
   kill_and_check(dir, 2, 3.0);
   kill_and_check(dir, 2, 11.0);
   kill_and_check(dir, 3, 27.0);
+  snap_rmdir(dir);
 }
 
 int main(void) {

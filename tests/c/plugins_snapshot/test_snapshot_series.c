@@ -121,6 +121,7 @@ static void test_interval_series(void) {
   free(xdmf);
   wear_scene_destroy(&s);
   wear_ctx_destroy(&ctx);
+  snap_rmdir(dir);
 }
 
 /* every = 4 outer steps without the initial state: steps 4 and 8 of 10. */
@@ -146,6 +147,7 @@ static void test_every_steps(void) {
   }
   wear_scene_destroy(&s);
   wear_ctx_destroy(&ctx);
+  snap_rmdir(dir);
 }
 
 /* Setup must fail with this status and a message naming all of the texts. */
@@ -183,6 +185,7 @@ static void refused(const char *what, const char *key, double real, int64_t inte
   }
   wear_scene_destroy(&s);
   wear_ctx_destroy(&ctx);
+  snap_rmdir(dir);
 }
 
 static void test_refusals(void) {

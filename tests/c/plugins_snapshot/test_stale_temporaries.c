@@ -93,6 +93,7 @@ static void test_save_cleans(void) {
   CHECK(!exists(name));
   wear_scene_destroy(&s);
   wear_ctx_destroy(&ctx);
+  snap_rmdir(dir);
 }
 
 static void test_snapshot_cleans(void) {
@@ -118,6 +119,7 @@ static void test_snapshot_cleans(void) {
   CHECK(exists(name));
   wear_scene_destroy(&s);
   wear_ctx_destroy(&ctx);
+  snap_rmdir(dir);
 }
 
 int main(void) {
