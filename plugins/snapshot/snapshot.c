@@ -164,6 +164,10 @@ static int snap_setup(WearEffect *e, void *state, WearScene *scene) {
   if (!out[0] || (slash && slash[1] == '\0'))
     return wear_effect_error(e, WEAR_ERR_ARGUMENT, "output = '%s': must name a file prefix, "
                              "not a directory", out);
+  /* XDMF names a dataset "<file>:<path>": a colon in the file's name would split it there */
+  if (strchr(slash ? slash + 1 : out, ':'))
+    return wear_effect_error(e, WEAR_ERR_ARGUMENT, "output = '%s': the file name part must not "
+                             "contain ':' (XDMF separates file and dataset with it)", out);
   if (slash) {
     size_t n = slash == out ? 1 : (size_t)(slash - out);
     if (n >= sizeof dir)

@@ -60,12 +60,16 @@ static void attribute(FILE *f, const char *h5base, const char *name, const char 
   fputs("        </Attribute>\n", f);
 }
 
+/* The fields at one location with one value per entity of the grid (count): a particle field
+ * not yet resized to particles added since (the core resizes after each effect) stays in the
+ * file but out of the grid, which ParaView would refuse whole. */
 static void field_attributes(FILE *f, WearScene *scene, const char *h5base, const char *group,
-                             int location, const char *surface, const char *center) {
+                             int location, const char *surface, int64_t count,
+                             const char *center) {
   char path[4 * WEAR_NAME_MAX];
   for (int i = 0; i < wear_scene_field_count(scene); i++) {
     WearField *fd = wear_scene_field_at(scene, i);
-    if (wear_field_location(fd) != location || wear_field_count(fd) <= 0 ||
+    if (wear_field_location(fd) != location || wear_field_count(fd) != count ||
         (surface && strcmp(wear_field_surface(fd), surface) != 0))
       continue;
     snprintf(path, sizeof path, "%s/fields/%s", group, wear_field_name(fd));
@@ -96,7 +100,7 @@ static void particle_grid(FILE *f, WearScene *scene, const char *h5base) {
   attribute(f, h5base, "mass", "/particles/mass", n, 1, "Float", 8, "Node");
   attribute(f, h5base, "material", "/particles/material", n, 0, "Int", 4, "Node");
   attribute(f, h5base, "id", "/particles/id", n, 0, "Int", 8, "Node");
-  field_attributes(f, scene, h5base, "/particles", WEAR_LOC_PARTICLE, NULL, "Node");
+  field_attributes(f, scene, h5base, "/particles", WEAR_LOC_PARTICLE, NULL, n, "Node");
   fputs("      </Grid>\n", f);
 }
 
@@ -120,7 +124,7 @@ static void surface_grid(FILE *f, WearScene *scene, WearSurface *s, const char *
   snprintf(path, sizeof path, "/surfaces/%s/tri_regions", name);
   attribute(f, h5base, "region", path, nt, 0, "Int", 4, "Cell");
   snprintf(path, sizeof path, "/surfaces/%s", name);
-  field_attributes(f, scene, h5base, path, WEAR_LOC_SURFACE, name, "Cell");
+  field_attributes(f, scene, h5base, path, WEAR_LOC_SURFACE, name, nt, "Cell");
   fputs("      </Grid>\n", f);
 }
 

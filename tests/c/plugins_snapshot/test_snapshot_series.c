@@ -206,6 +206,8 @@ static void test_refusals(void) {
           "interval = 0.5 s and every = 2 steps: set exactly one", NULL);
   refused("interval without a time effect", "interval", 0.5, 0, NULL, 0, WEAR_ERR_STATE,
           "interval = 0.5 s counts scene time", "use every");
+  refused("colon in the file name", "every", 0, 1, "a:b", 1, WEAR_ERR_ARGUMENT,
+          "output = 'a:b': the file name part must not contain ':'", NULL);
   refused("missing directory", "every", 0, 1, "no-such-dir-for-snapshots/run", 1, WEAR_ERR_IO,
           "output = 'no-such-dir-for-snapshots/run'", "does not exist");
 }
