@@ -255,3 +255,24 @@ def test_paraview_opens_the_series(tmp_path):
     assert blocks["particles"]["point_arrays"] == sorted(
         ["velocity", "omega", "force", "torque", "radius", "mass", "material", "id"])
     assert blocks["tool"]["cell_arrays"] == sorted(["region"] + surface_fields)
+
+
+def test_scene_file_every_steps(tmp_path, demo_text, monkeypatch):
+    """From a scene file, with an integer interval (TOML integer for a real parameter) on the
+    demo's decay clock (1 s per step): snapshots at 0, 4, 8 and 12 s of 12 steps."""
+    monkeypatch.chdir(tmp_path)      # output is relative to the working directory
+    text = demo_text + '\n[effects.snapshot]\noutput = "snaps"\ninterval = 4\n'
+    with pywear.Scene.from_toml(text) as s:
+        s.particles.add(np.zeros((3, 3)), np.full(3, 1e-3))
+        s.setup()
+        s.run(12)
+    members = _index_members_any(tmp_path / "snaps.xdmf")
+    assert [t for t, _ in members] == [0.0, 4.0, 8.0, 12.0]   # sums of 1.0: exact
+    assert sorted(p.name for p in tmp_path.glob("snaps_*.h5")) == [
+        f"snaps_{k:06d}.h5" for k in range(4)]
+
+
+def _index_members_any(xdmf_path):
+    root = ET.parse(xdmf_path).getroot()
+    series = root.find("Domain/Grid")
+    return [(float(m.find("Time").get("Value")), m) for m in series.findall("Grid")]
