@@ -51,7 +51,8 @@ def main():
             snap.append(run(pathlib.Path(d) / f"r{k}"))
         size = sum(p.stat().st_size for p in pathlib.Path(d).glob("r0_*.h5")) / STEPS
     a, b = statistics.median(plain), statistics.median(snap)
-    print("particles,outer_steps,dem_s,dem_with_snapshots_s,overhead,ms_per_snapshot,MB_per_snapshot")
+    print("particles,outer_steps,dem_s,dem_with_snapshots_s,overhead,ms_per_snapshot,"
+          "MB_per_snapshot")
     print(f"{SIDE ** 3},{STEPS},{a:.3f},{b:.3f},{b / a - 1:.3%},{1e3 * (b - a) / STEPS:.1f},"
           f"{size / 1e6:.3f}")
 
