@@ -49,7 +49,8 @@ def main():
         for k in range(REPEAT):
             plain.append(run(None))
             snap.append(run(pathlib.Path(d) / f"r{k}"))
-        size = sum(p.stat().st_size for p in pathlib.Path(d).glob("r0_*.h5")) / STEPS
+        files = list(pathlib.Path(d).glob("r0_*.h5"))   # the initial state and one per step
+        size = sum(p.stat().st_size for p in files) / len(files)
     a, b = statistics.median(plain), statistics.median(snap)
     print("particles,outer_steps,dem_s,dem_with_snapshots_s,overhead,ms_per_snapshot,"
           "MB_per_snapshot")
