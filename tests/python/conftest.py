@@ -22,7 +22,7 @@ def _build_root():
 _build = _build_root()
 if "WEAR_PLUGIN_PATH" not in os.environ and _build is not None:
     os.environ["WEAR_PLUGIN_PATH"] = os.pathsep.join(
-        str(_build / "plugins" / name) for name in ("probe", "fill", "decay"))
+        str(_build / "plugins" / name) for name in ("probe", "fill", "decay", "snapshot"))
 os.environ.setdefault("WEAR_DATA_PATH", str(REPO / "data"))
 
 import pywear  # noqa: E402  (after the environment is complete)
