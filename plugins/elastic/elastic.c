@@ -31,7 +31,11 @@ static const WearParamSpec params[] = {
   {"body_force", WEAR_PARAM_STRING, "N/m^3", 0, "0, 0, 0", 0, 0, 0, 0, NULL,
    "force per volume bx, by, bz (gravity: rho g)"},
   {"force_field", WEAR_PARAM_STRING, "N", 0, "", 0, 0, 0, 0, NULL,
-   "field of forces (3 components) on nodes or boundary faces, e.g. DEM contact forces"},
+   "field of forces (3 components, N) on nodes, boundary faces or a surface's triangles (the "
+   "DEM's contact_force on the tool), mapped onto the mesh conserving force and moment"},
+  {"surface_tolerance", WEAR_PARAM_REAL, "m", 1e-4, NULL, 0, 1, 0, 0, NULL,
+   "largest distance of a force_field surface triangle's centroid from the mesh boundary (in "
+   "the reference frame); farther is refused"},
   {"zones", WEAR_PARAM_STRING, "", 0, "", 0, 0, 0, 0, NULL,
    "material zones by box, elements with centroid inside: 'x0,y0,z0, x1,y1,z1: E=600e9, "
    "nu=0.22, yield=3e9; ...' (m, Pa, 1, Pa)"},
@@ -87,6 +91,8 @@ typedef struct ElasticState {
   double *vals, *rhs0, *rhs, *sol;
   double *lam, *mu, *eyield; /* per element (eyield 0: none) */
   double *u, *sig;     /* 3 nn, 6 nn */
+  double *fload;       /* 3 nn: nodal loads of the force field */
+  double fres[6];      /* their resultant force (N) and moment about the origin (N m) */
   int warned_hardness;
   int64_t nanalyse, nfactor, nsolve;
 } ElasticState;
@@ -96,6 +102,7 @@ static void free_fe(ElasticState *s) {
   free(s->cmask); free(s->uc); free(s->freeid); free(s->col_node); free(s->col_comp);
   free(s->colptr); free(s->rows); free(s->vals); free(s->rhs0); free(s->rhs); free(s->sol);
   free(s->lam); free(s->mu); free(s->eyield); free(s->u); free(s->sig);
+  free(s->fload);
   ElSolver *keep = s->solver;
   ElSpec spec = s->spec;
   int64_t na = s->nanalyse, nf = s->nfactor, ns = s->nsolve;
@@ -594,12 +601,22 @@ static int assemble(WearEffect *e, ElasticState *s) {
   return WEAR_OK;
 }
 
-/* Loads that may change every step: the force field. */
-static int step_loads(WearEffect *e, ElasticState *s, WearScene *scene) {
-  memcpy(s->rhs, s->rhs0, (size_t)s->nfree * sizeof *s->rhs);
-  const char *name = wear_effect_string(e, "force_field");
-  if (!name[0])
-    return WEAR_OK;
+/* The scene's time: the furthest clock of its time effects (what the DEM has simulated), at
+ * which a rotating surface's forces are turned back into its reference frame. */
+static double scene_time(WearScene *scene) {
+  double t = 0;
+  for (int i = 0; i < wear_scene_effect_count(scene); i++) {
+    WearEffect *o = wear_scene_effect_at(scene, i);
+    if (wear_effect_clock_kind(o) == WEAR_CLOCK_TIME)
+      t = fmax(t, wear_effect_clock(o));
+  }
+  return t;
+}
+
+/* Nodal loads of the force field into s->fload (3 per finite-element node): a node field as
+ * given, a face field as the uniform traction F / area of each face, a surface field mapped onto
+ * the boundary faces (surface_load.c). */
+static int field_loads(WearEffect *e, ElasticState *s, WearScene *scene, const char *name) {
   WearField *f;
   if (wear_scene_field(scene, name, &f))
     return wear_effect_error(e, WEAR_ERR_KEY, "force_field = '%s': no such field", name);
@@ -609,9 +626,11 @@ static int step_loads(WearEffect *e, ElasticState *s, WearScene *scene) {
     return wear_effect_error(e, WEAR_ERR_ARGUMENT,
                              "force_field = '%s': needs 3 components (N), has %d", name,
                              wear_field_ncomp(f));
+  const int nfn = s->npe == 10 ? 6 : 3;
   if (loc == WEAR_LOC_NODE && wear_field_count(f) == s->nscene) {
     for (int64_t v = 0; v < s->nscene; v++)
-      add_load(s, s->rhs, 1, &v, F + 3 * v);
+      for (int c = 0; c < 3; c++)
+        s->fload[3 * v + c] += F[3 * v + c];
     /* order 1 on a 10-node mesh: a midside node's force goes half to each end of its edge
      * (once per edge: the first tet that holds it) */
     WearMesh *mesh = wear_scene_mesh(scene);
@@ -626,10 +645,11 @@ static int step_loads(WearEffect *e, ElasticState *s, WearScene *scene) {
           if (done[m])
             continue;
           done[m] = 1;
-          double half[3] = {0.5 * F[3 * m], 0.5 * F[3 * m + 1], 0.5 * F[3 * m + 2]};
-          int64_t ends[2] = {st[10 * t + tet_edges[k][0]], st[10 * t + tet_edges[k][1]]};
-          add_load(s, s->rhs, 1, &ends[0], half);
-          add_load(s, s->rhs, 1, &ends[1], half);
+          int64_t a = st[10 * t + tet_edges[k][0]], b = st[10 * t + tet_edges[k][1]];
+          for (int c = 0; c < 3; c++) {
+            s->fload[3 * a + c] += 0.5 * F[3 * m + c];
+            s->fload[3 * b + c] += 0.5 * F[3 * m + c];
+          }
         }
       free(done);
     }
@@ -637,7 +657,6 @@ static int step_loads(WearEffect *e, ElasticState *s, WearScene *scene) {
   }
   if (loc == WEAR_LOC_FACE && wear_field_count(f) == s->ntri) {
     /* a face's force spread as the uniform traction F / area (consistent nodal loads) */
-    const int nfn = s->npe == 10 ? 6 : 3;
     for (int64_t t = 0; t < s->ntri; t++) {
       double fx[18], ff[18] = {0}, area, unit[3] = {0, 0, 0};
       for (int k = 0; k < nfn; k++)
@@ -648,14 +667,65 @@ static int step_loads(WearEffect *e, ElasticState *s, WearScene *scene) {
       double tr[3] = {F[3 * t] / area, F[3 * t + 1] / area, F[3 * t + 2] / area};
       memset(ff, 0, sizeof ff);
       el_face_load(nfn, fx, tr, 0, ff, NULL);
-      add_load(s, s->rhs, nfn, s->face + 6 * t, ff);
+      for (int k = 0; k < nfn; k++)
+        for (int c = 0; c < 3; c++)
+          s->fload[3 * s->face[6 * t + k] + c] += ff[3 * k + c];
     }
     return WEAR_OK;
   }
+  if (loc == WEAR_LOC_SURFACE) {
+    WearSurface *surf = NULL;
+    const char *sname = wear_field_surface(f);
+    if (!sname || wear_scene_surface(scene, sname, &surf))
+      return wear_effect_error(e, WEAR_ERR_KEY,
+                               "force_field = '%s': its surface '%s' is not in the scene", name,
+                               sname ? sname : "(none)");
+    if (wear_field_count(f) != wear_surface_tri_count(surf))
+      return wear_effect_error(e, WEAR_ERR_STATE,
+                               "force_field = '%s': %lld entries for the %lld triangles of "
+                               "surface '%s'",
+                               name, (long long)wear_field_count(f),
+                               (long long)wear_surface_tri_count(surf), sname);
+    ElFaces fc = {s->ntri, s->face, nfn, s->xyz};
+    return el_surface_loads(e, name, surf, F, scene_time(scene),
+                            wear_effect_real(e, "surface_tolerance"), &fc, s->fload);
+  }
   return wear_effect_error(e, WEAR_ERR_ARGUMENT,
-                           "force_field = '%s': must live on the mesh nodes or boundary faces "
-                           "(it is a %s field of %lld entries)",
-                           name, wear_location_name(loc), (long long)wear_field_count(f));
+                           "force_field = '%s': must live on the mesh nodes, its boundary faces "
+                           "or a surface (it is a %s field of %lld entries; the mesh has %lld "
+                           "nodes and %lld boundary faces)",
+                           name, wear_location_name(loc), (long long)wear_field_count(f),
+                           (long long)s->nscene, (long long)s->ntri);
+}
+
+/* Loads that may change every step: the force field, with its resultant force and moment
+ * about the origin (s->fres) as the nodal loads carry them. */
+static int step_loads(WearEffect *e, ElasticState *s, WearScene *scene) {
+  memcpy(s->rhs, s->rhs0, (size_t)s->nfree * sizeof *s->rhs);
+  memset(s->fres, 0, sizeof s->fres);
+  const char *name = wear_effect_string(e, "force_field");
+  if (!name[0])
+    return WEAR_OK;
+  free(s->fload);
+  s->fload = calloc((size_t)s->nn * 3, sizeof *s->fload);
+  if (!s->fload)
+    return oom(e, "the nodal forces");
+  int rc = field_loads(e, s, scene, name);
+  if (rc)
+    return rc;
+  for (int64_t v = 0; v < s->nn; v++) {
+    const double *x = s->xyz + 3 * v, *fv = s->fload + 3 * v;
+    if (fv[0] == 0 && fv[1] == 0 && fv[2] == 0)
+      continue;
+    add_load(s, s->rhs, 1, &v, fv);
+    s->fres[0] += fv[0];
+    s->fres[1] += fv[1];
+    s->fres[2] += fv[2];
+    s->fres[3] += x[1] * fv[2] - x[2] * fv[1];
+    s->fres[4] += x[2] * fv[0] - x[0] * fv[2];
+    s->fres[5] += x[0] * fv[1] - x[1] * fv[0];
+  }
+  return WEAR_OK;
 }
 
 /* ---- results -------------------------------------------------------------------------------- */
@@ -793,13 +863,16 @@ static int write_results(WearEffect *e, ElasticState *s, WearScene *scene) {
   ElTimes tm;
   el_solver_times(s->solver, &tm);
   const double *xw = s->xyz + 3 * worst;
-  double row[13] = {SF[worst], xw[0], xw[1], xw[2], V[worst], (double)worst, V[vmax_at], umax,
-                    (double)s->nfree, tm.analyse_s, tm.factor_s, tm.solve_s, (double)tm.nnz_L};
+  double row[19] = {SF[worst], xw[0], xw[1], xw[2], V[worst], (double)worst, V[vmax_at], umax,
+                    (double)s->nfree, tm.analyse_s, tm.factor_s, tm.solve_s, (double)tm.nnz_L,
+                    s->fres[0], s->fres[1], s->fres[2], s->fres[3], s->fres[4], s->fres[5]};
   return wear_scene_series_append(
       scene, wear_effect_string(e, "series"),
       "min_safety_factor[1],x[m],y[m],z[m],von_mises_at_min[Pa],node[1],max_von_mises[Pa],"
-      "max_displacement[m],dofs[1],analyse_time[s],factor_time[s],solve_time[s],nnz_L[1]",
-      13, row);
+      "max_displacement[m],dofs[1],analyse_time[s],factor_time[s],solve_time[s],nnz_L[1],"
+      "field_force_x[N],field_force_y[N],field_force_z[N],field_moment_x[N m],"
+      "field_moment_y[N m],field_moment_z[N m]",
+      19, row);
 }
 
 /* ---- entry points ------------------------------------------------------------------------ */

@@ -111,4 +111,19 @@ int el_spec_parse(WearEffect *e, const WearMesh *mesh, ElSpec *spec);
 int el_check_rigid(WearEffect *e, int64_t nnodes, const double *xyz, const unsigned char *cmask,
                    const unsigned char *used);
 
+/* ---- forces from a surface field (surface_load.c) ---------------------------------------- */
+typedef struct ElFaces {
+  int64_t nfaces;
+  const int64_t *face;  /* nfaces x 6: corners, midsides 01 12 20 (unused for nfn = 3) */
+  int nfn;              /* 3 or 6 */
+  const double *xyz;    /* finite-element node positions */
+} ElFaces;
+/* Add to fn (3 per finite-element node) the nodal loads of the per-triangle forces F (N, 3 per
+ * triangle, world frame) of the surface: each applied at its triangle's reference centroid,
+ * projected onto the nearest boundary face (within tol, m; farther is an error naming the
+ * triangle and the distance), spread with the face's shape functions with the resultant and
+ * the moment kept exactly; forces rotated back by the surface's rotation at time (s). */
+int el_surface_loads(WearEffect *e, const char *field, WearSurface *surf, const double *F,
+                     double time, double tol, const ElFaces *fc, double *fn);
+
 #endif
