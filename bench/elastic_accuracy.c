@@ -62,8 +62,32 @@ static void map_lame(const double p[3], double x[3]) {
   x[2] = p[2];
 }
 
+/* Peak resident memory of one run: the kernel's high-water mark is reset before the run
+ * (clear_refs, Linux 4.0+; where that fails the figure is the process's peak so far). */
+static void reset_peak(void) {
+  FILE *f = fopen("/proc/self/clear_refs", "w");
+  if (f) {
+    fputs("5", f);
+    fclose(f);
+  }
+}
+
+static long peak_kB(void) {
+  FILE *f = fopen("/proc/self/status", "r");
+  char line[256];
+  long kb = -1;
+  while (f && fgets(line, sizeof line, f))
+    if (!strncmp(line, "VmHWM:", 6))
+      kb = atol(line + 6);
+  if (f)
+    fclose(f);
+  return kb;
+}
+
 typedef struct Run {
   int64_t nodes, dofs, nnz_L;
+  long maxrss_kB;
+  int k;
   double first_s, analyse_s, factor_s, solve_s, resolve_s;
   double err1, err2; /* case-specific relative errors */
   double value;
@@ -97,6 +121,7 @@ static WearScene *run_scene(WearCtx *ctx, WearMesh *m, int order, double nu, con
   wear_effect_set_string(e, "traction", trac);
   wear_effect_set_string(e, "force_field", "probe_force");
   wear_effect_set_string(e, "ordering", bench_ordering);
+  reset_peak();
   double t0 = now();
   if (wear_scene_setup(s) || wear_scene_step(s)) {
     fprintf(stderr, "elastic_accuracy: %s\n", wear_ctx_last_error(ctx));
@@ -175,6 +200,7 @@ static int le1(WearCtx *ctx, int order, int k, Run *r) {
   r->value = wear_field_data(sf)[6 * nearest(wear_scene_mesh(s), D) + 1];
   r->err1 = r->value / 92.7e6 - 1;
   r->err2 = NAN;
+  r->maxrss_kB = peak_kB();
   wear_scene_destroy(&s);
   return 0;
 }
@@ -202,6 +228,7 @@ static int le10(WearCtx *ctx, int order, int k, Run *r) {
   r->value = wear_field_data(sf)[6 * v + 1];
   r->err1 = r->value / -5.38e6 - 1;
   r->err2 = NAN;
+  r->maxrss_kB = peak_kB();
   wear_scene_destroy(&s);
   return 0;
 }
@@ -236,27 +263,473 @@ static int lame(WearCtx *ctx, int order, int k, double nu, Run *r) {
   r->value = ur / cnt;
   r->err1 = ur / cnt / ur_a - 1;
   r->err2 = hoop / cnt / hoop_a - 1;
+  r->maxrss_kB = peak_kB();
   wear_scene_destroy(&s);
   return 0;
 }
 
 static void row(const char *name, int order, int k, const Run *r) {
-  struct rusage ru;
-  getrusage(RUSAGE_SELF, &ru);
   printf("%s,%d,%d,%lld,%lld,%lld,%.4f,%.4f,%.4f,%.5f,%.5f,%.6e,%.6e,%.6e,%ld\n", name, order,
          k, (long long)r->nodes, (long long)r->dofs, (long long)r->nnz_L, r->first_s,
          r->analyse_s, r->factor_s, r->solve_s, r->resolve_s, r->value, r->err1, r->err2,
-         ru.ru_maxrss);
+         r->maxrss_kB);
   fflush(stdout);
 }
 
+/* ---- the chisel study ------------------------------------------------------------------------
+ * A chisel-sized part, fixed at its bolt holes and loaded on the tip.  Without a mesh file it is
+ * a 250 x 50 x 20 mm plate (the size of a chisel's shank and tip) from the core's box generator:
+ * two 20 x 30 mm bolt patches on the bottom face (x in [20, 40] and [60, 80] mm, y in [10, 40]
+ * mm) held in all components, a traction on the end face x = 250 mm; meshes of 5, 10, 15, ...
+ * cells across the 50 mm width keep both patches on cell boundaries.  With --chisel-text (a mesh
+ * converted from any meshio format by bench/elastic_mesh_text.py) the file's mesh is used and
+ * refined by splitting every tet into 8.
+ * Measured: the mean displacement along the load over the loaded face (the compliance divided by
+ * the load: a global quantity, exact quadrature for each order: corners for P1, midsides for
+ * P2) and the von Mises stress at a probe point (plate: (160, 20, 20) mm on the top face, away
+ * from the patches' edge singularities).  Reference: Richardson extrapolation of the three finest
+ * P2 results with the observed order (the finest P2 result when the order is not positive). */
+typedef struct ChiselCfg {
+  const char *text;     /* mesh file (text dump) or NULL: the plate */
+  const char *fixed, *traction;
+  double probe[3];
+  int have_probe;
+  long max_dofs;
+} ChiselCfg;
+
+/* Text mesh: "nn nt nf npt", nodes, tets, boundary triangles "a b c region". */
+static WearMesh *read_text(WearCtx *ctx, const char *path) {
+  FILE *f = fopen(path, "r");
+  if (!f)
+    return NULL;
+  long long nn, nt, nf;
+  int npt;
+  WearMesh *m = NULL;
+  double *x = NULL;
+  int64_t *t = NULL, *tr = NULL;
+  int32_t *reg = NULL;
+  if (fscanf(f, "%lld %lld %lld %d", &nn, &nt, &nf, &npt) != 4 || (npt != 4 && npt != 10))
+    goto out;
+  x = malloc((size_t)nn * 3 * sizeof *x);
+  t = malloc((size_t)nt * npt * sizeof *t);
+  tr = malloc((size_t)(nf ? nf : 1) * 3 * sizeof *tr);
+  reg = malloc((size_t)(nf ? nf : 1) * sizeof *reg);
+  if (!x || !t || !tr || !reg || wear_mesh_create(ctx, &m))
+    goto out;
+  for (long long i = 0; i < 3 * nn; i++)
+    if (fscanf(f, "%lf", &x[i]) != 1)
+      goto fail;
+  for (long long i = 0; i < nt * npt; i++) {
+    long long v;
+    if (fscanf(f, "%lld", &v) != 1)
+      goto fail;
+    t[i] = v;
+  }
+  for (long long i = 0; i < nf; i++) {
+    long long a, b, c;
+    char name[128];
+    if (fscanf(f, "%lld %lld %lld %127s", &a, &b, &c, name) != 4)
+      goto fail;
+    tr[3 * i] = a;
+    tr[3 * i + 1] = b;
+    tr[3 * i + 2] = c;
+    if (wear_mesh_region_id(m, name, &reg[i]) && wear_mesh_add_region(m, name, &reg[i]))
+      goto fail;
+  }
+  if (wear_mesh_set_nodes(m, nn, x) || wear_mesh_set_tets(m, nt, npt, t) ||
+      (nf ? wear_mesh_set_boundary(m, nf, tr, reg) : wear_mesh_extract_boundary(m)))
+    goto fail;
+  goto out;
+fail:
+  wear_mesh_destroy(&m);
+out:
+  fclose(f);
+  free(x); free(t); free(tr); free(reg);
+  return m;
+}
+
+typedef struct Edge {
+  int64_t a, b, mid;
+} Edge;
+
+static int cmp_edge(const void *p, const void *q) {
+  const Edge *x = p, *y = q;
+  if (x->a != y->a)
+    return x->a < y->a ? -1 : 1;
+  return (x->b > y->b) - (x->b < y->b);
+}
+
+static int64_t mid_of(const Edge *e, size_t n, int64_t a, int64_t b) {
+  Edge key = {a < b ? a : b, a < b ? b : a, 0};
+  const Edge *hit = bsearch(&key, e, n, sizeof *e, cmp_edge);
+  return hit ? hit->mid : -1;
+}
+
+static double tet_volume6(const double *x, const int64_t *t) {
+  const double *a = x + 3 * t[0], *b = x + 3 * t[1], *c = x + 3 * t[2], *d = x + 3 * t[3];
+  double u[3], v[3], w[3];
+  for (int k = 0; k < 3; k++) {
+    u[k] = b[k] - a[k];
+    v[k] = c[k] - a[k];
+    w[k] = d[k] - a[k];
+  }
+  return u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) +
+         u[2] * (v[0] * w[1] - v[1] * w[0]);
+}
+
+/* Uniform refinement of the mesh's corner tets: every tet into 8 (4 corners and the inner
+ * octahedron cut along one diagonal), every boundary triangle into 4 in its region; 4-node. */
+static WearMesh *refine(WearCtx *ctx, WearMesh *in) {
+  const int npt = wear_mesh_nodes_per_tet(in);
+  const int64_t nt = wear_mesh_tet_count(in), nf = wear_mesh_tri_count(in);
+  int64_t *corners = malloc((size_t)nt * 4 * sizeof *corners);
+  WearMesh *q = NULL, *out = NULL;
+  for (int64_t e = 0; e < nt; e++)
+    for (int k = 0; k < 4; k++)
+      corners[4 * e + k] = wear_mesh_tets(in)[npt * e + k];
+  if (wear_mesh_create(ctx, &q) ||
+      wear_mesh_set_nodes(q, wear_mesh_node_count(in), wear_mesh_nodes(in)) ||
+      wear_mesh_set_tets(q, nt, 4, corners) || wear_mesh_make_quadratic(q)) {
+    free(corners);
+    wear_mesh_destroy(&q);
+    return NULL;
+  }
+  free(corners);
+  static const int ed[6][2] = {{0, 1}, {1, 2}, {2, 0}, {0, 3}, {1, 3}, {2, 3}};
+  const int64_t *t10 = wear_mesh_tets(q);
+  const double *x = wear_mesh_nodes(q);
+  size_t ne = (size_t)nt * 6;
+  Edge *edges = malloc(ne * sizeof *edges);
+  for (size_t k = 0; k < ne; k++) {
+    int64_t a = t10[10 * (k / 6) + ed[k % 6][0]], b = t10[10 * (k / 6) + ed[k % 6][1]];
+    edges[k] = (Edge){a < b ? a : b, a < b ? b : a, t10[10 * (k / 6) + 4 + k % 6]};
+  }
+  qsort(edges, ne, sizeof *edges, cmp_edge);
+  int64_t *t4 = malloc((size_t)nt * 32 * sizeof *t4);
+  for (int64_t e = 0; e < nt; e++) {
+    const int64_t *n = t10 + 10 * e; /* corners 0-3, mids 01 12 20 03 13 23 */
+    const int64_t c0 = n[0], c1 = n[1], c2 = n[2], c3 = n[3], m01 = n[4], m12 = n[5],
+                  m02 = n[6], m03 = n[7], m13 = n[8], m23 = n[9];
+    const int64_t kids[8][4] = {{c0, m01, m02, m03}, {m01, c1, m12, m13}, {m02, m12, c2, m23},
+                                {m03, m13, m23, c3}, {m01, m02, m03, m13}, {m01, m02, m12, m13},
+                                {m02, m03, m13, m23}, {m02, m12, m13, m23}};
+    for (int k = 0; k < 8; k++) {
+      int64_t *d = t4 + 32 * e + 4 * k;
+      memcpy(d, kids[k], 4 * sizeof *d);
+      if (tet_volume6(x, d) < 0) { /* inner tets: orient */
+        int64_t tmp = d[0];
+        d[0] = d[1];
+        d[1] = tmp;
+      }
+    }
+  }
+  int64_t *tr = malloc((size_t)(nf ? nf : 1) * 12 * sizeof *tr);
+  int32_t *reg = malloc((size_t)(nf ? nf : 1) * 4 * sizeof *reg);
+  for (int64_t f = 0; f < nf; f++) {
+    const int64_t *c = wear_mesh_tris(in) + 3 * f;
+    int64_t mab = mid_of(edges, ne, c[0], c[1]), mbc = mid_of(edges, ne, c[1], c[2]),
+            mca = mid_of(edges, ne, c[2], c[0]);
+    const int64_t kids[4][3] = {{c[0], mab, mca}, {mab, c[1], mbc}, {mca, mbc, c[2]},
+                                {mab, mbc, mca}};
+    memcpy(tr + 12 * f, kids, sizeof kids);
+    for (int k = 0; k < 4; k++)
+      reg[4 * f + k] = wear_mesh_tri_regions(in)[f];
+  }
+  int ok = !wear_mesh_create(ctx, &out);
+  for (int r = 0; ok && r < wear_mesh_region_count(in); r++) {
+    int32_t id;
+    ok = !wear_mesh_add_region(out, wear_mesh_region_name(in, r), &id) && id == r;
+  }
+  ok = ok && !wear_mesh_set_nodes(out, wear_mesh_node_count(q), x) &&
+       !wear_mesh_set_tets(out, nt * 8, 4, t4) && !wear_mesh_set_boundary(out, nf * 4, tr, reg);
+  if (!ok)
+    wear_mesh_destroy(&out);
+  free(edges); free(t4); free(tr); free(reg);
+  wear_mesh_destroy(&q);
+  return out;
+}
+
+/* The plate with ny cells across its width, order 1 or 2 nodes; regions mount and tip. */
+static WearMesh *plate(WearCtx *ctx, int ny, int order) {
+  double lo[3] = {0, 0, 0}, hi[3] = {0.25, 0.05, 0.02};
+  int n[3] = {5 * ny, ny, 2 * ny / 5};
+  WearMesh *m = NULL;
+  if (wear_mesh_box(ctx, lo, hi, n, order, &m))
+    return NULL;
+  int32_t zmin, xmax, mount, tip;
+  if (wear_mesh_region_id(m, "zmin", &zmin) || wear_mesh_region_id(m, "xmax", &xmax) ||
+      wear_mesh_add_region(m, "mount", &mount) || wear_mesh_add_region(m, "tip", &tip)) {
+    wear_mesh_destroy(&m);
+    return NULL;
+  }
+  const int64_t nf = wear_mesh_tri_count(m), *tr = wear_mesh_tris(m);
+  const double *x = wear_mesh_nodes(m);
+  int32_t *reg = malloc((size_t)nf * sizeof *reg);
+  memcpy(reg, wear_mesh_tri_regions(m), (size_t)nf * sizeof *reg);
+  for (int64_t f = 0; f < nf; f++) {
+    double c[3] = {0, 0, 0};
+    for (int k = 0; k < 3; k++)
+      for (int d = 0; d < 3; d++)
+        c[d] += x[3 * tr[3 * f + k] + d] / 3;
+    int in_patch = c[1] > 0.010 && c[1] < 0.040 &&
+                   ((c[0] > 0.020 && c[0] < 0.040) || (c[0] > 0.060 && c[0] < 0.080));
+    if (reg[f] == zmin && in_patch)
+      reg[f] = mount;
+    else if (reg[f] == xmax)
+      reg[f] = tip;
+  }
+  int64_t *copy = malloc((size_t)nf * 3 * sizeof *copy);
+  memcpy(copy, tr, (size_t)nf * 3 * sizeof *copy);
+  int rc = wear_mesh_set_boundary(m, nf, copy, reg);
+  free(copy);
+  free(reg);
+  if (rc)
+    wear_mesh_destroy(&m);
+  return m;
+}
+
+/* Mean displacement along the load over the loaded region (exact quadrature for the order) and
+ * von Mises at the probe. */
+static int chisel_run(WearCtx *ctx, WearMesh *m, int order, const ChiselCfg *cfg, Run *r,
+                      double *vm_probe) {
+  char disp[256], region[128];
+  double t[3];
+  if (sscanf(cfg->traction, " %127[^:]: %lf , %lf , %lf", region, &t[0], &t[1], &t[2]) != 4) {
+    fprintf(stderr, "elastic_accuracy: --chisel-traction '%s' is not 'region: tx, ty, tz'\n",
+            cfg->traction);
+    wear_mesh_destroy(&m);
+    return 1;
+  }
+  { /* fixed = "a, b" -> "a: x=0, y=0, z=0; b: x=0, y=0, z=0" */
+    char buf[256];
+    snprintf(buf, sizeof buf, "%s", cfg->fixed);
+    disp[0] = 0;
+    for (char *save = NULL, *tok = strtok_r(buf, ", ", &save); tok;
+         tok = strtok_r(NULL, ", ", &save)) {
+      size_t used = strlen(disp);
+      snprintf(disp + used, sizeof disp - used, "%s%s: x=0, y=0, z=0", used ? "; " : "", tok);
+    }
+  }
+  double tn = sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+  WearScene *s = run_scene(ctx, m, order, 0.3, disp, cfg->traction, r);
+  if (!s)
+    return 1;
+  WearMesh *sm = wear_scene_mesh(s);
+  WearField *fu, *fv;
+  wear_scene_field(s, "displacement", &fu);
+  wear_scene_field(s, "von_mises", &fv);
+  const double *u = wear_field_data(fu), *x = wear_mesh_nodes(sm);
+  int32_t rid;
+  if (wear_mesh_region_id(sm, region, &rid)) {
+    fprintf(stderr, "elastic_accuracy: no region '%s'\n", region);
+    wear_scene_destroy(&s);
+    return 1;
+  }
+  /* P1: the corner rule (exact for linear u on a flat face); P2: the midside rule (exact for
+   * quadratics); midsides from the 10-node tets' edges */
+  const int npt = wear_mesh_nodes_per_tet(sm);
+  size_t ne = (size_t)wear_mesh_tet_count(sm) * 6;
+  Edge *edges = NULL;
+  if (npt == 10) {
+    static const int ed[6][2] = {{0, 1}, {1, 2}, {2, 0}, {0, 3}, {1, 3}, {2, 3}};
+    const int64_t *tt = wear_mesh_tets(sm);
+    edges = malloc(ne * sizeof *edges);
+    for (size_t k = 0; k < ne; k++) {
+      int64_t a = tt[10 * (k / 6) + ed[k % 6][0]], b = tt[10 * (k / 6) + ed[k % 6][1]];
+      edges[k] = (Edge){a < b ? a : b, a < b ? b : a, tt[10 * (k / 6) + 4 + k % 6]};
+    }
+    qsort(edges, ne, sizeof *edges, cmp_edge);
+  }
+  double area = 0, sum = 0;
+  for (int64_t f = 0; f < wear_mesh_tri_count(sm); f++) {
+    if (wear_mesh_tri_regions(sm)[f] != rid)
+      continue;
+    const int64_t *c = wear_mesh_tris(sm) + 3 * f;
+    const double *a = x + 3 * c[0], *b = x + 3 * c[1], *cc = x + 3 * c[2];
+    double p[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    double q[3] = {cc[0] - a[0], cc[1] - a[1], cc[2] - a[2]};
+    double A = 0.5 * sqrt(pow(p[1] * q[2] - p[2] * q[1], 2) + pow(p[2] * q[0] - p[0] * q[2], 2) +
+                          pow(p[0] * q[1] - p[1] * q[0], 2));
+    double mean = 0;
+    for (int k = 0; k < 3; k++) {
+      int64_t v = edges ? mid_of(edges, ne, c[k], c[(k + 1) % 3]) : c[k];
+      mean += (u[3 * v] * t[0] + u[3 * v + 1] * t[1] + u[3 * v + 2] * t[2]) / tn / 3;
+    }
+    area += A;
+    sum += A * mean;
+  }
+  free(edges);
+  r->value = sum / area;
+  r->maxrss_kB = peak_kB();
+  *vm_probe = cfg->have_probe ? wear_field_data(fv)[nearest(sm, cfg->probe)] : NAN;
+  wear_scene_destroy(&s);
+  return 0;
+}
+
+/* Observed order p of q(h) = q* + C h^p from three meshes (h1 > h2 > h3) and the extrapolated
+ * q*; returns 0 when no positive order fits (q* is then the finest value). */
+static int richardson(const double h[3], const double q[3], double *qstar, double *p) {
+  double ratio = (q[0] - q[1]) / (q[1] - q[2]);
+  *qstar = q[2];
+  *p = NAN;
+  if (!(ratio > 0) || !isfinite(ratio))
+    return 0;
+  /* g(p) = (h1^p - h2^p) / (h2^p - h3^p) grows with p: bisection on [0.05, 10] */
+  double lo = 0.05, hi = 10;
+  for (int it = 0; it < 200; it++) {
+    double mid = 0.5 * (lo + hi);
+    double g = (pow(h[0], mid) - pow(h[1], mid)) / (pow(h[1], mid) - pow(h[2], mid));
+    if (g < ratio)
+      lo = mid;
+    else
+      hi = mid;
+  }
+  *p = 0.5 * (lo + hi);
+  if (*p <= 0.06 || *p >= 9.9)
+    return 0;
+  *qstar = q[2] + (q[2] - q[1]) / (pow(h[1] / h[2], *p) - 1);
+  return 1;
+}
+
+static void chisel(WearCtx *ctx, const ChiselCfg *cfg, int quick) {
+  /* plate: cells across the width; file: refinement levels */
+  const int ny1[] = {5, 10, 15, 20, 30}, ny2[] = {5, 10, 15};
+  const int n1 = quick ? 3 : 5, n2 = quick ? 2 : 3;
+  WearMesh *base = NULL;
+  if (cfg->text && !(base = read_text(ctx, cfg->text))) {
+    fprintf(stderr, "elastic_accuracy: cannot read the chisel mesh '%s'\n", cfg->text);
+    return;
+  }
+  Run runs[2][8];
+  double vm[2][8], hs[2][8];
+  int nrun[2] = {0, 0};
+  for (int order = 1; order <= 2; order++) {
+    const int nlev = cfg->text ? (order == 1 ? 3 : 2) : (order == 1 ? n1 : n2);
+    WearMesh *level = NULL; /* file: the current refinement (4-node) */
+    for (int i = 0; i < nlev; i++) {
+      WearMesh *m = NULL;
+      double h;
+      if (cfg->text) {
+        WearMesh *next = i == 0 ? NULL : refine(ctx, level ? level : base);
+        if (i > 0) {
+          wear_mesh_destroy(&level);
+          level = next;
+          if (!level)
+            break;
+        }
+        WearMesh *src = level ? level : base;
+        h = pow(0.5, i);
+        /* a copy of the right order: 4-node corners for P1, 10-node for P2 */
+        const int npt = wear_mesh_nodes_per_tet(src);
+        int64_t nt = wear_mesh_tet_count(src);
+        int64_t *c = malloc((size_t)nt * 4 * sizeof *c);
+        for (int64_t e = 0; e < nt; e++)
+          for (int k = 0; k < 4; k++)
+            c[4 * e + k] = wear_mesh_tets(src)[npt * e + k];
+        int32_t id;
+        wear_mesh_create(ctx, &m);
+        for (int r = 0; r < wear_mesh_region_count(src); r++)
+          wear_mesh_add_region(m, wear_mesh_region_name(src, r), &id);
+        wear_mesh_set_nodes(m, wear_mesh_node_count(src), wear_mesh_nodes(src));
+        wear_mesh_set_tets(m, nt, 4, c);
+        wear_mesh_set_boundary(m, wear_mesh_tri_count(src), wear_mesh_tris(src),
+                               wear_mesh_tri_regions(src));
+        free(c);
+        if (order == 2)
+          wear_mesh_make_quadratic(m);
+      } else {
+        m = plate(ctx, order == 1 ? ny1[i] : ny2[i], order);
+        h = 0.05 / (order == 1 ? ny1[i] : ny2[i]);
+      }
+      if (!m)
+        break;
+      long est = 3L * (long)wear_mesh_node_count(m);
+      if (est > cfg->max_dofs) {
+        fprintf(stderr, "elastic_accuracy: chisel P%d level %d skipped: about %ld unknowns, "
+                "above ELASTIC_MAX_DOFS = %ld\n", order, i, est, cfg->max_dofs);
+        wear_mesh_destroy(&m);
+        break;
+      }
+      Run *r = &runs[order - 1][nrun[order - 1]];
+      if (chisel_run(ctx, m, order, cfg, r, &vm[order - 1][nrun[order - 1]]))
+        break;
+      r->k = cfg->text ? i : (order == 1 ? ny1[i] : ny2[i]);
+      hs[order - 1][nrun[order - 1]] = h;
+      nrun[order - 1]++;
+    }
+    wear_mesh_destroy(&level);
+  }
+  wear_mesh_destroy(&base);
+  /* references from the P2 runs */
+  double ref1 = NAN, ref2 = NAN, p1 = NAN, p2 = NAN;
+  const int n = nrun[1];
+  if (n >= 3) {
+    double q[3], v[3], hh[3] = {hs[1][n - 3], hs[1][n - 2], hs[1][n - 1]};
+    for (int k = 0; k < 3; k++) {
+      q[k] = runs[1][n - 3 + k].value;
+      v[k] = vm[1][n - 3 + k];
+    }
+    richardson(hh, q, &ref1, &p1);
+    richardson(hh, v, &ref2, &p2);
+  } else if (n > 0) {
+    ref1 = runs[1][n - 1].value;
+    ref2 = vm[1][n - 1];
+  }
+  fprintf(stderr, "chisel reference (%s): mean tip displacement along the load %.9e m "
+          "(observed P2 order %.2f), von Mises at the probe %.9e Pa (observed order %.2f); "
+          "finest P2: %.9e m, %.9e Pa\n", cfg->text ? cfg->text : "plate 250x50x20 mm", ref1,
+          p1, ref2, p2, n ? runs[1][n - 1].value : NAN, n ? vm[1][n - 1] : NAN);
+  for (int o = 0; o < 2; o++)
+    for (int i = 0; i < nrun[o]; i++) {
+      Run *r = &runs[o][i];
+      r->err1 = r->value / ref1 - 1;
+      r->err2 = vm[o][i] / ref2 - 1;
+      row(cfg->text ? "chisel_file" : "chisel", o + 1, r->k, r);
+    }
+}
+
 int main(int argc, char **argv) {
-  int quick = argc > 1 && !strcmp(argv[1], "--quick");
+  int quick = 0, only_chisel = 0;
+  ChiselCfg cc = {NULL, "mount", "tip: -2e6, 0, -5e6", {0.160, 0.020, 0.020}, 1, 400000};
+  const char *md = getenv("ELASTIC_MAX_DOFS");
+  if (md)
+    cc.max_dofs = atol(md);
+  for (int i = 1; i < argc; i++) {
+    const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+    if (!strcmp(a, "--quick")) {
+      quick = 1;
+    } else if (!strcmp(a, "--only-chisel")) {
+      only_chisel = 1;
+    } else if (v && !strcmp(a, "--chisel-text")) {
+      cc.text = v;
+      cc.have_probe = 0;
+      i++;
+    } else if (v && !strcmp(a, "--chisel-fixed")) {
+      cc.fixed = v;
+      i++;
+    } else if (v && !strcmp(a, "--chisel-traction")) {
+      cc.traction = v;
+      i++;
+    } else if (v && !strcmp(a, "--chisel-probe")) {
+      cc.have_probe = sscanf(v, "%lf , %lf , %lf", &cc.probe[0], &cc.probe[1], &cc.probe[2]) == 3;
+      i++;
+    } else {
+      fprintf(stderr, "usage: %s [--quick] [--only-chisel] [--chisel-text FILE] "
+              "[--chisel-fixed REGIONS] [--chisel-traction 'region: tx, ty, tz'] "
+              "[--chisel-probe x,y,z]\n", argv[0]);
+      return 2;
+    }
+  }
   WearCtx *ctx;
   if (wear_ctx_create(&ctx))
     return 1;
   printf("case,order,k,nodes,dofs,nnz_L,first_step_s,analyse_s,factor_s,solve_s,resolve_s,"
          "value,err1,err2,maxrss_kB\n");
+  if (only_chisel) {
+    chisel(ctx, &cc, quick);
+    wear_ctx_destroy(&ctx);
+    return 0;
+  }
   /* mesh parameter k: LE10 2k x 3k x 2k cells, Lamé k x 2k x 1; P1 goes further for the same
    * cost. */
   const int kp2[] = {1, 2, 3, 4, 6}, kp1[] = {1, 2, 3, 4, 6, 8, 11};
@@ -288,6 +761,7 @@ int main(int argc, char **argv) {
         if (!lame(ctx, order, kl[i], nu, &r))
           row(name, order, kl[i], &r);
   }
+  chisel(ctx, &cc, quick);
   wear_ctx_destroy(&ctx);
   return 0;
 }

@@ -362,6 +362,83 @@ static void safety(WearCtx *ctx, const char *where, int order) {
   wear_scene_destroy(&s);
 }
 
+/* A carbide tip bonded to a steel body (E 600 against 210 GPa), the tip a material zone x >= 0.8
+ * m or the same moduli as an element field, pulled by 100 MPa on its end: the bar in series.
+ * With nu = 0 and free sides u(x) = sigma (min(x, 0.8) / E_steel + max(x - 0.8, 0) / E_carbide).
+ * With the real Poisson ratios (0.3, 0.22) free sides would contract differently at the bond, so
+ * the sides are held (confined: uniaxial strain), where the same form holds with the constrained
+ * moduli M = E (1 - nu) / ((1 + nu)(1 - 2 nu)).  Both are piecewise linear, which P1 and P2
+ * reproduce exactly when the bond is a mesh plane.  The zone's yield strength (3 GPa) gives the
+ * tip's safety factor, the body's 700 MPa the rest, the bond nodes the weaker. */
+static void carbide_tip(WearCtx *ctx, int order, int by_field, double nu_steel, double nu_tip) {
+  int n[3] = {10, 2, 2};
+  WearEffect *e;
+  WearScene *s = bar(ctx, n, 1, &e);
+  const double Es = 210e9, Ec = 600e9, sx = 100e6, L1 = 0.8;
+  const int confined = nu_steel != 0 || nu_tip != 0;
+  const double Ms = Es * (1 - nu_steel) / ((1 + nu_steel) * (1 - 2 * nu_steel));
+  const double Mc = Ec * (1 - nu_tip) / ((1 + nu_tip) * (1 - 2 * nu_tip));
+  char zones[128];
+  snprintf(zones, sizeof zones, "0.8,-1,-1, 2,1,1: E=600e9, nu=%g, yield=3e9", nu_tip);
+  wear_effect_set_real(e, "E", Es);
+  wear_effect_set_real(e, "nu", nu_steel);
+  wear_effect_set_real(e, "yield_strength", 700e6);
+  wear_effect_set_int(e, "order", order);
+  if (by_field) { /* the moduli per element, as a region-id field would give them */
+    WearField *f;
+    WearMesh *m = wear_scene_mesh(s);
+    CHECK_OK(ctx, wear_scene_add_field(s, "modulus", "Pa", WEAR_LOC_ELEMENT, 1, NULL, &f));
+    const double *x = wear_mesh_nodes(m);
+    const int64_t *t = wear_mesh_tets(m);
+    for (int64_t k = 0; k < wear_mesh_tet_count(m); k++) {
+      double cx = 0;
+      for (int c = 0; c < 4; c++)
+        cx += 0.25 * x[3 * t[4 * k + c]];
+      wear_field_data(f)[k] = cx > L1 ? Ec : Es;
+    }
+    wear_effect_set_string(e, "modulus_field", "modulus");
+  } else {
+    wear_effect_set_string(e, "zones", zones);
+  }
+  wear_effect_set_string(e, "displacement",
+                         confined ? "xmin: x=0; ymin: y=0; ymax: y=0; zmin: z=0; zmax: z=0"
+                                  : "xmin: x=0; ymin: y=0; zmin: z=0");
+  wear_effect_set_string(e, "traction", "xmax: 100e6, 0, 0");
+  CHECK_OK(ctx, wear_scene_setup(s));
+  CHECK_OK(ctx, wear_scene_step(s));
+  WearMesh *m = wear_scene_mesh(s);
+  const double *x = wear_mesh_nodes(m), *u = test_field(s, "displacement");
+  const double *sf = test_field(s, "safety_factor");
+  const double M1 = confined ? Ms : Es, M2 = confined ? Mc : Ec;
+  const double utip = sx * L1 / M1 + sx * (1 - L1) / M2;
+  double err = 0, sf_tip = INFINITY, sf_body = INFINITY, sf_bond = 0;
+  for (int64_t v = 0; v < wear_mesh_node_count(m); v++) {
+    double X = x[3 * v];
+    double ex = X <= L1 ? sx * X / M1 : sx * L1 / M1 + sx * (X - L1) / M2;
+    err = fmax(err, fabs(u[3 * v] - ex) / utip);
+    err = fmax(err, (fabs(u[3 * v + 1]) + fabs(u[3 * v + 2])) * confined / utip);
+    if (X > L1 + 1e-9 && X < 1 - 1e-9)
+      sf_tip = fmin(sf_tip, sf[v]);
+    else if (X < L1 - 1e-9 && X > 1e-9)
+      sf_body = fmin(sf_body, sf[v]);
+    else if (fabs(X - L1) < 1e-9)
+      sf_bond = fmax(sf_bond, sf[v]);
+  }
+  printf("carbide tip (P%d, %s, nu %g/%g%s): max displacement error %.2e (relative to the tip's); "
+         "safety factor tip %.4g, body %.4g, bond %.4g\n", order,
+         by_field ? "modulus_field" : "zone", nu_steel, nu_tip, confined ? ", confined" : "",
+         err, sf_tip, sf_body, sf_bond);
+  CHECK(err < 1e-10); /* piecewise linear: exact up to round-off of the solve */
+  if (!by_field && !confined) {
+    /* uniaxial 100 MPa: von Mises 100 MPa; yields 3 GPa and 700 MPa (round-off of the
+     * recovered stress, 1e-6 relative) */
+    CHECK_CLOSE(sf_tip, 30.0, 30e-6, "carbide zone's yield 3 GPa / 100 MPa");
+    CHECK_CLOSE(sf_body, 7.0, 7e-6, "body's yield_strength 700 MPa / 100 MPa");
+    CHECK_CLOSE(sf_bond, 7.0, 7e-6, "a bond node takes the weaker neighbour");
+  }
+  wear_scene_destroy(&s);
+}
+
 int main(void) {
   WearCtx *ctx = test_ctx();
   CHECK(ctx != NULL);
@@ -371,6 +448,11 @@ int main(void) {
   detached(ctx, 2);
   contrast(ctx, 1);
   contrast(ctx, 2);
+  carbide_tip(ctx, 1, 0, 0, 0);
+  carbide_tip(ctx, 2, 0, 0, 0);
+  carbide_tip(ctx, 2, 1, 0, 0);
+  carbide_tip(ctx, 2, 0, 0.3, 0.22);
+  carbide_tip(ctx, 1, 0, 0.3, 0.22);
   aspect(ctx);
   reuse(ctx);
   face_forces(ctx, 1);
