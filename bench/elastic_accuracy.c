@@ -47,9 +47,13 @@ static WearMesh *mapped(WearCtx *ctx, const int n[3], double z0, double z1, MapF
   return m;
 }
 
+/* Radial grading of the LE10/LE1 meshes: s -> s^grade puts smaller cells at the inner ellipse,
+ * where D lies (1: uniform). */
+static double le10_grade = 1;
+
 /* LE10: between the ellipses (2, 1) and (3.25, 2.75) m. */
 static void map_le10(const double p[3], double x[3]) {
-  double s = p[0], c = cos(p[1]), sn = sin(p[1]);
+  double s = pow(p[0], le10_grade), c = cos(p[1]), sn = sin(p[1]);
   x[0] = (1 - s) * 2.0 * c + s * 3.25 * c;
   x[1] = (1 - s) * 1.0 * sn + s * 2.75 * sn;
   x[2] = p[2];
@@ -217,7 +221,7 @@ static int le10(WearCtx *ctx, int order, int k, Run *r) {
   if (!s)
     return 1;
   const char *dir = getenv("ELASTIC_DUMP_DIR");
-  if (dir && order == 2) {
+  if (dir && order == 2 && le10_grade == 1 && !strcmp(bench_ordering, "metis")) {
     char path[1024];
     snprintf(path, sizeof path, "%s/le10_k%d.txt", dir, k);
     dump(wear_scene_mesh(s), path);
@@ -747,6 +751,16 @@ int main(int argc, char **argv) {
     if (!le10(ctx, 2, kp2[i], &r))
       row("le10_amd", 2, kp2[i], &r);
   bench_ordering = "metis";
+  /* graded towards the inner ellipse (s^1.5) */
+  le10_grade = 1.5;
+  const int kg2[] = {1, 2, 3, 4, 6}, kg1[] = {2, 3, 4, 6, 8, 11};
+  for (int i = 0; i < (quick ? 3 : 6); i++)
+    if (!le10(ctx, 1, kg1[i], &r))
+      row("le10_graded", 1, kg1[i], &r);
+  for (int i = 0; i < (quick ? 3 : 5); i++)
+    if (!le10(ctx, 2, kg2[i], &r))
+      row("le10_graded", 2, kg2[i], &r);
+  le10_grade = 1;
   const int k1[] = {1, 2, 4, 8, 16};
   for (int order = 1; order <= 2; order++)
     for (int i = 0; i < (quick ? 3 : 5); i++)

@@ -119,7 +119,7 @@ static LameResult lame(WearCtx *ctx, double nu, int order, int nr, int nth) {
  * filter 'xmax[z=0]'); sigma_yy at D = (2, 0, 0.3) m is -5.38 MPa.  NAFEMS LE1 (le1 = 1): the
  * same plan 0.1 m thick as a membrane, 10 MPa outward on the outer edge; sigma_yy at D = (2, 0)
  * is 92.7 MPa. */
-static double le10(WearCtx *ctx, int k, int le1) {
+static double le10(WearCtx *ctx, int k, int le1, double grade) {
   double lo[3] = {0, 0, le1 ? -0.05 : -0.3}, hi[3] = {1, M_PI / 2, le1 ? 0.05 : 0.3};
   int n[3] = {2 * k, 3 * k, le1 ? 2 : 2 * k};
   WearMesh *m = NULL;
@@ -128,7 +128,8 @@ static double le10(WearCtx *ctx, int k, int le1) {
   double *x = malloc((size_t)nn * 3 * sizeof *x);
   const double *p = wear_mesh_nodes(m);
   for (int64_t v = 0; v < nn; v++) {
-    double sp = p[3 * v], c = cos(p[3 * v + 1]), sn = sin(p[3 * v + 1]);
+    /* grade > 1: radial cells shrink towards the inner ellipse, where D lies */
+    double sp = pow(p[3 * v], grade), c = cos(p[3 * v + 1]), sn = sin(p[3 * v + 1]);
     x[3 * v] = (1 - sp) * 2.0 * c + sp * 3.25 * c;
     x[3 * v + 1] = (1 - sp) * 1.0 * sn + sp * 2.75 * sn;
     x[3 * v + 2] = p[3 * v + 2];
@@ -189,17 +190,29 @@ int main(void) {
       CHECK(l.ur_in < -0.2);
     }
   }
-  double s1 = le10(ctx, 8, 1);
+  double s1 = le10(ctx, 8, 1, 1);
   printf("NAFEMS LE1 P2 16x24x2 cells: sigma_yy(D) = %.4g MPa (%.2f %% from 92.7)\n", s1 / 1e6,
          100 * (s1 / 92.7e6 - 1));
   /* 2 %: the tolerance (-1.0 % here; -3.9 % on 8x12x2 cells) */
   CHECK(fabs(s1 / 92.7e6 - 1) < 0.02);
-  double syy = le10(ctx, 4, 0);
+  double syy = le10(ctx, 4, 0, 1);
   printf("NAFEMS LE10 P2 8x12x8 cells: sigma_yy(D) = %.4g MPa (%.2f %% from -5.38)\n",
          syy / 1e6, 100 * (syy / -5.38e6 - 1));
-  /* 3 % on this mesh (20k dofs, about 2 s); the bench reaches 1.3 % on 12x18x12 cells, and
-   * CalculiX C3D10 on the same meshes gives -3.5 % and -2.3 %. */
+  /* uniform cells approach from below, slowly: 3 % on this mesh (20k dofs, about 2 s), 1.3 % on
+   * 12x18x12 in the bench; CalculiX C3D10 on the same meshes gives -3.5 % and -2.3 %. */
   CHECK(fabs(syy / -5.38e6 - 1) < 0.03);
+  /* Radially graded (s^1.5: the first of n radial cells (1/n)^1.5 wide instead of 1/n, the last
+   * up to 1.5 times wider): within the issue's 2 % from the coarsest mesh on, the
+   * sequence 4x6x4, 6x9x6, 8x12x8, 10x15x10, 12x18x12 gives +0.33, +0.83, +1.08, +1.10,
+   * +1.04 % (bench/elastic_accuracy.sh, rows le10_graded): it settles about 1 % above the
+   * NAFEMS value, which is given to three digits.  Both coarse meshes are checked, so a lucky
+   * single mesh cannot pass. */
+  for (int k = 2; k <= 3; k++) {
+    double g = le10(ctx, k, 0, 1.5);
+    printf("NAFEMS LE10 P2 graded %dx%dx%d cells: sigma_yy(D) = %.4g MPa (%.2f %% from -5.38)\n",
+           2 * k, 3 * k, 2 * k, g / 1e6, 100 * (g / -5.38e6 - 1));
+    CHECK(fabs(g / -5.38e6 - 1) < 0.02);
+  }
   wear_ctx_destroy(&ctx);
   CHECK_DONE();
 }
