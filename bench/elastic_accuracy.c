@@ -14,7 +14,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/resource.h>
+#include <malloc.h>
 #include <time.h>
 
 #include "wear/wear.h"
@@ -69,6 +69,7 @@ static void map_lame(const double p[3], double x[3]) {
 /* Peak resident memory of one run: the kernel's high-water mark is reset before the run
  * (clear_refs, Linux 4.0+; where that fails the figure is the process's peak so far). */
 static void reset_peak(void) {
+  malloc_trim(0); /* give freed heap back first, so the floor is what is still in use */
   FILE *f = fopen("/proc/self/clear_refs", "w");
   if (f) {
     fputs("5", f);
@@ -279,6 +280,54 @@ static void row(const char *name, int order, int k, const Run *r) {
          r->maxrss_kB);
   fflush(stdout);
 }
+
+/* Timings are medians of bench_reps runs (ELASTIC_REPS, default 3; a run whose first step takes
+ * over 5 s is not repeated): the load of a shared machine moves single timings by tens of per
+ * cent.  Errors, sizes and memory are the same in every run. */
+static int bench_reps = 3;
+
+static double median3(double *v, int n) {
+  for (int i = 1; i < n; i++) /* insertion sort of at most a few values */
+    for (int j = i; j > 0 && v[j] < v[j - 1]; j--) {
+      double t = v[j];
+      v[j] = v[j - 1];
+      v[j - 1] = t;
+    }
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+static void median_runs(const Run *tries, int n, Run *out) {
+  double v[8];
+  *out = tries[n - 1];
+#define MEDIAN_OF(field)                                                                          \
+  do {                                                                                            \
+    for (int i = 0; i < n; i++)                                                                   \
+      v[i] = tries[i].field;                                                                      \
+    out->field = median3(v, n);                                                                   \
+  } while (0)
+  MEDIAN_OF(first_s);
+  MEDIAN_OF(analyse_s);
+  MEDIAN_OF(factor_s);
+  MEDIAN_OF(solve_s);
+  MEDIAN_OF(resolve_s);
+#undef MEDIAN_OF
+}
+
+#define MEASURE(rc, call)                                                                         \
+  do {                                                                                            \
+    Run tries_[8];                                                                                \
+    int n_ = 0;                                                                                   \
+    for (;;) {                                                                                    \
+      (rc) = (call);                                                                              \
+      if (rc)                                                                                     \
+        break;                                                                                    \
+      tries_[n_++] = r;                                                                           \
+      if (n_ >= bench_reps || r.first_s > 5)                                                      \
+        break;                                                                                    \
+    }                                                                                             \
+    if (!(rc))                                                                                    \
+      median_runs(tries_, n_, &r);                                                                \
+  } while (0)
 
 /* ---- the chisel study ------------------------------------------------------------------------
  * A chisel-sized part, fixed at its bolt holes and loaded on the tip.  Without a mesh file it is
@@ -693,8 +742,11 @@ static void chisel(WearCtx *ctx, const ChiselCfg *cfg, int quick) {
 }
 
 int main(int argc, char **argv) {
-  int quick = 0, only_chisel = 0;
+  int quick = 0, only_chisel = 0, le10_once = 0, probe_given = 0;
   ChiselCfg cc = {NULL, "mount", "tip: -2e6, 0, -5e6", {0.160, 0.020, 0.020}, 1, 400000};
+  const char *reps = getenv("ELASTIC_REPS");
+  if (reps && atoi(reps) >= 1 && atoi(reps) <= 8)
+    bench_reps = atoi(reps);
   const char *md = getenv("ELASTIC_MAX_DOFS");
   if (md)
     cc.max_dofs = atol(md);
@@ -704,9 +756,11 @@ int main(int argc, char **argv) {
       quick = 1;
     } else if (!strcmp(a, "--only-chisel")) {
       only_chisel = 1;
+    } else if (v && !strcmp(a, "--le10-once")) { /* one LE10 P2 run (the peer's timing) */
+      le10_once = atoi(v);
+      i++;
     } else if (v && !strcmp(a, "--chisel-text")) {
       cc.text = v;
-      cc.have_probe = 0;
       i++;
     } else if (v && !strcmp(a, "--chisel-fixed")) {
       cc.fixed = v;
@@ -715,20 +769,30 @@ int main(int argc, char **argv) {
       cc.traction = v;
       i++;
     } else if (v && !strcmp(a, "--chisel-probe")) {
+      probe_given = 1;
       cc.have_probe = sscanf(v, "%lf , %lf , %lf", &cc.probe[0], &cc.probe[1], &cc.probe[2]) == 3;
       i++;
     } else {
-      fprintf(stderr, "usage: %s [--quick] [--only-chisel] [--chisel-text FILE] "
+      fprintf(stderr, "usage: %s [--quick] [--only-chisel] [--le10-once K] [--chisel-text FILE] "
               "[--chisel-fixed REGIONS] [--chisel-traction 'region: tx, ty, tz'] "
               "[--chisel-probe x,y,z]\n", argv[0]);
       return 2;
     }
   }
+  if (cc.text && !probe_given) /* the plate's probe point means nothing on another part */
+    cc.have_probe = 0;
   WearCtx *ctx;
   if (wear_ctx_create(&ctx))
     return 1;
   printf("case,order,k,nodes,dofs,nnz_L,first_step_s,analyse_s,factor_s,solve_s,resolve_s,"
          "value,err1,err2,maxrss_kB\n");
+  if (le10_once > 0) {
+    Run r1;
+    if (!le10(ctx, 2, le10_once, &r1))
+      row("le10", 2, le10_once, &r1);
+    wear_ctx_destroy(&ctx);
+    return 0;
+  }
   if (only_chisel) {
     chisel(ctx, &cc, quick);
     wear_ctx_destroy(&ctx);
@@ -739,41 +803,56 @@ int main(int argc, char **argv) {
   const int kp2[] = {1, 2, 3, 4, 6}, kp1[] = {1, 2, 3, 4, 6, 8, 11};
   const int np2 = quick ? 3 : 5, np1 = quick ? 4 : 7;
   Run r;
-  for (int i = 0; i < np1; i++)
-    if (!le10(ctx, 1, kp1[i], &r))
+  int rc;
+  for (int i = 0; i < np1; i++) {
+    MEASURE(rc, le10(ctx, 1, kp1[i], &r));
+    if (!rc)
       row("le10", 1, kp1[i], &r);
-  for (int i = 0; i < np2; i++)
-    if (!le10(ctx, 2, kp2[i], &r))
+  }
+  for (int i = 0; i < np2; i++) {
+    MEASURE(rc, le10(ctx, 2, kp2[i], &r));
+    if (!rc)
       row("le10", 2, kp2[i], &r);
+  }
   /* the same LE10 meshes ordered by AMD instead of METIS */
   bench_ordering = "amd";
-  for (int i = 0; i < np2 - 1; i++)
-    if (!le10(ctx, 2, kp2[i], &r))
+  for (int i = 0; i < np2 - 1; i++) {
+    MEASURE(rc, le10(ctx, 2, kp2[i], &r));
+    if (!rc)
       row("le10_amd", 2, kp2[i], &r);
+  }
   bench_ordering = "metis";
   /* graded towards the inner ellipse (s^1.5) */
   le10_grade = 1.5;
   const int kg2[] = {1, 2, 3, 4, 6}, kg1[] = {2, 3, 4, 6, 8, 11};
-  for (int i = 0; i < (quick ? 3 : 6); i++)
-    if (!le10(ctx, 1, kg1[i], &r))
+  for (int i = 0; i < (quick ? 3 : 6); i++) {
+    MEASURE(rc, le10(ctx, 1, kg1[i], &r));
+    if (!rc)
       row("le10_graded", 1, kg1[i], &r);
-  for (int i = 0; i < (quick ? 3 : 5); i++)
-    if (!le10(ctx, 2, kg2[i], &r))
+  }
+  for (int i = 0; i < (quick ? 3 : 5); i++) {
+    MEASURE(rc, le10(ctx, 2, kg2[i], &r));
+    if (!rc)
       row("le10_graded", 2, kg2[i], &r);
+  }
   le10_grade = 1;
   const int k1[] = {1, 2, 4, 8, 16};
   for (int order = 1; order <= 2; order++)
-    for (int i = 0; i < (quick ? 3 : 5); i++)
-      if (!le1(ctx, order, k1[i], &r))
+    for (int i = 0; i < (quick ? 3 : 5); i++) {
+      MEASURE(rc, le1(ctx, order, k1[i], &r));
+      if (!rc)
         row("le1", order, k1[i], &r);
+    }
   const int kl[] = {2, 4, 8, 16, 32};
   for (int nuk = 0; nuk < 2; nuk++) {
     double nu = nuk ? 0.4999 : 0.3;
     const char *name = nuk ? "lame_nu0.4999" : "lame_nu0.3";
     for (int order = 1; order <= 2; order++)
-      for (int i = 0; i < (quick ? 3 : 5); i++)
-        if (!lame(ctx, order, kl[i], nu, &r))
+      for (int i = 0; i < (quick ? 3 : 5); i++) {
+        MEASURE(rc, lame(ctx, order, kl[i], nu, &r));
+        if (!rc)
           row(name, order, kl[i], &r);
+      }
   }
   chisel(ctx, &cc, quick);
   wear_ctx_destroy(&ctx);

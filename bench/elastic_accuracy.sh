@@ -44,7 +44,8 @@ cat "$out/elastic_accuracy.log" >&2
 python3 "$root/bench/elastic_plot.py" "$out/elastic_accuracy.csv" "$out/elastic_accuracy.svg"
 echo "wrote $out/elastic_accuracy.csv, $out/elastic_accuracy.log and $out/elastic_accuracy.svg"
 if command -v ccx > /dev/null && ls "$dump"/le10_k*.txt > /dev/null 2>&1; then
-  python3 "$root/bench/elastic_peer_ccx.py" "$dump" > "$out/elastic_peer_ccx.csv"
+  OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 WEAR_PLUGIN_PATH="$build/plugins/elastic" \
+    python3 "$root/bench/elastic_peer_ccx.py" "$dump" "$exe" > "$out/elastic_peer_ccx.csv"
   echo "wrote $out/elastic_peer_ccx.csv"
 elif ! command -v ccx > /dev/null; then
   echo "ccx not found: no peer comparison (apt-get install calculix-ccx)"

@@ -2,11 +2,16 @@
 """NAFEMS LE10 with CalculiX (ccx, Debian's calculix-ccx) on the very meshes the elastic bench
 used (dumped by bench/elastic_accuracy.c with ELASTIC_DUMP_DIR): C3D10 elements, the same
 constraints and pressure; prints sigma_yy at D (extrapolated, averaged nodal stress from the
-.frd file) and the wall time of the ccx run, CSV on stdout.
+.frd file) and the wall time of the ccx run, CSV on stdout.  Given the elastic bench's
+executable too, each mesh is solved REPS times (ELASTIC_PEER_REPS, default 3) by ccx and by the
+elastic effect in turn (a whole process each: `EXE --le10-once K`, mesh generation, plugin
+loading, setup, first step), and the medians and their ratio are reported, so that the load of
+a shared machine hits both alike.
 
-usage: elastic_peer_ccx.py DUMP_DIR
+usage: elastic_peer_ccx.py DUMP_DIR [ELASTIC_BENCH_EXE]
 """
 import glob
+import statistics
 import os
 import re
 import subprocess
@@ -100,8 +105,30 @@ def syy_at(frd, node):
     return float("nan")
 
 
+def ours(exe, k):
+    """Wall time of one whole elastic process on LE10 P2 k, and its first step (s)."""
+    env = dict(os.environ, OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1")
+    t0 = time.monotonic()
+    out = subprocess.run([exe, "--le10-once", str(k)], env=env, check=True,
+                         capture_output=True, text=True).stdout.splitlines()
+    wall = time.monotonic() - t0
+    head, row = out[0].split(","), out[1].split(",")
+    return wall, float(row[head.index("first_step_s")])
+
+
+def run_ccx(tmp):
+    env = dict(os.environ, OMP_NUM_THREADS="1", CCX_NPROC_EQUATION_SOLVER="1")
+    t0 = time.monotonic()
+    subprocess.run(["ccx", "-i", "le10"], cwd=tmp, env=env, check=True,
+                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    return time.monotonic() - t0
+
+
 def main():
-    print("case,k,ccx_wall_s,ccx_syy_D,ccx_err")
+    exe = sys.argv[2] if len(sys.argv) > 2 else None
+    reps = int(os.environ.get("ELASTIC_PEER_REPS", "3")) if exe else 1
+    print("case,k,ccx_wall_s,ccx_syy_D,ccx_err" +
+          (",elastic_process_s,elastic_first_step_s,ratio,reps" if exe else ""))
     files = sorted(glob.glob(os.path.join(sys.argv[1], "le10_k*.txt")),
                    key=lambda p: int(re.findall(r"k(\d+)", p)[-1]))
     for path in files:
@@ -109,13 +136,20 @@ def main():
         xyz, tets, tris = read_dump(path)
         with tempfile.TemporaryDirectory() as tmp:
             node = write_inp(os.path.join(tmp, "le10.inp"), xyz, tets, tris)
-            env = dict(os.environ, OMP_NUM_THREADS="1", CCX_NPROC_EQUATION_SOLVER="1")
-            t0 = time.monotonic()
-            subprocess.run(["ccx", "-i", "le10"], cwd=tmp, env=env, check=True,
-                           stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-            wall = time.monotonic() - t0
+            walls, mine, first = [], [], []
+            for _ in range(reps):  # in turn, so both see the same machine load
+                walls.append(run_ccx(tmp))
+                if exe:
+                    w, f1 = ours(exe, k)
+                    mine.append(w)
+                    first.append(f1)
             s = syy_at(os.path.join(tmp, "le10.frd"), node)
-        print(f"le10,{k},{wall:.4f},{s:.6e},{s / -5.38e6 - 1:.6e}", flush=True)
+        wall = statistics.median(walls)
+        line = f"le10,{k},{wall:.4f},{s:.6e},{s / -5.38e6 - 1:.6e}"
+        if exe:
+            w = statistics.median(mine)
+            line += f",{w:.4f},{statistics.median(first):.4f},{wall / w:.3f},{reps}"
+        print(line, flush=True)
 
 
 if __name__ == "__main__":
