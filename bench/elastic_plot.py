@@ -20,8 +20,9 @@ PANELS = [
     ("chisel", "err2", "chisel plate: |error| of von Mises at the probe"),
     ("chisel_file", "err1", "chisel (mesh file): |error| of the tip displacement"),
     ("chisel_file", "err2", "chisel (mesh file): |error| of von Mises at the probe"),
-    ("le10", "err1", "NAFEMS LE10: |error| at D against memory", "maxrss_kB"),
-    ("chisel", "err1", "chisel plate: |error| of the tip displacement", "maxrss_kB"),
+    ("le10", "err1", "LE10: |error| at D against peak memory", "maxrss_kB"),
+    ("chisel", "err1", "chisel: |error| of tip displacement vs memory",
+     "maxrss_kB"),
 ]
 XLABEL = {"first_step_s": "wall time of the first step (analyse + factor + solve), s",
           "maxrss_kB": "peak resident memory of the run, MB"}
