@@ -35,7 +35,8 @@ static const WearParamSpec params[] = {
    "DEM's contact_force on the tool), mapped onto the mesh conserving force and moment"},
   {"surface_tolerance", WEAR_PARAM_REAL, "m", 1e-4, NULL, 0, 1, 0, 0, NULL,
    "largest distance of a force_field surface triangle's centroid from the mesh boundary (in "
-   "the reference frame); farther is refused"},
+   "the reference frame; 1e-12 of the model's size is always allowed for round-off); farther "
+   "is refused"},
   {"zones", WEAR_PARAM_STRING, "", 0, "", 0, 0, 0, 0, NULL,
    "material zones by box, elements with centroid inside: 'x0,y0,z0, x1,y1,z1: E=600e9, "
    "nu=0.22, yield=3e9; ...' (m, Pa, 1, Pa)"},

@@ -259,6 +259,19 @@ int el_surface_loads(WearEffect *e, const char *field, WearSurface *surf, const 
                              field, sname);
   double omega[3], v[3], o[3];
   wear_surface_get_motion(surf, v, omega, o);
+  /* a surface made from the mesh coincides with its boundary up to round-off: 1e-12 of the
+   * model's size is always allowed, so tol = 0 means "on the boundary" */
+  double blo[3] = {INFINITY, INFINITY, INFINITY}, bhi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  for (int64_t f = 0; f < fc->nfaces; f++) {
+    double a[3], b[3];
+    face_box(fc, f, 0, a, b);
+    for (int d = 0; d < 3; d++) {
+      blo[d] = fmin(blo[d], a[d]);
+      bhi[d] = fmax(bhi[d], b[d]);
+    }
+  }
+  const double user_tol = tol;
+  tol = fmax(tol, 1e-12 * fmax(bhi[0] - blo[0], fmax(bhi[1] - blo[1], bhi[2] - blo[2])));
   Grid g;
   if (grid_build(fc, tol, &g)) {
     free(g.start);
@@ -303,7 +316,7 @@ int el_surface_loads(WearEffect *e, const char *field, WearSurface *surf, const 
                              "(nearest boundary face %lld), more than surface_tolerance = %g m: "
                              "the surface does not lie on the analysed body",
                              field, (long long)t, sname, c[0], c[1], c[2], bd, (long long)best,
-                             tol);
+                             user_tol);
       break;
     }
     if (f[0] == 0 && f[1] == 0 && f[2] == 0)

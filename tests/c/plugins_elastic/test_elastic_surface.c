@@ -71,6 +71,8 @@ static void p1_equals_traction(WearCtx *ctx) {
         for (int d = 0; d < 3; d++)
           wear_field_data(f)[3 * k + d] = t[d] * tri_area(sf, k);
       wear_effect_set_string(e, "force_field", "contact_force");
+      /* a surface made from the mesh lies on its boundary: accepted with no tolerance at all */
+      wear_effect_set_real(e, "surface_tolerance", 0);
     }
     CHECK_OK(ctx, wear_scene_setup(s));
     CHECK_OK(ctx, wear_scene_step(s));
