@@ -647,9 +647,10 @@ static int field_loads(WearEffect *e, ElasticState *s, WearScene *scene, const c
             continue;
           done[m] = 1;
           int64_t a = st[10 * t + tet_edges[k][0]], b = st[10 * t + tet_edges[k][1]];
-          for (int c = 0; c < 3; c++) {
+          for (int c = 0; c < 3; c++) { /* moved off the midside node, which has no dofs */
             s->fload[3 * a + c] += 0.5 * F[3 * m + c];
             s->fload[3 * b + c] += 0.5 * F[3 * m + c];
+            s->fload[3 * m + c] = 0;
           }
         }
       free(done);

@@ -317,6 +317,13 @@ static void midside_force(WearCtx *ctx) {
     CHECK_OK(ctx, wear_scene_setup(s));
     CHECK_OK(ctx, wear_scene_step(s));
     u[pass] = test_field(s, "displacement")[3 * a + 2];
+    const double *data;
+    int64_t nrows;
+    int ncols;
+    const char *cols;
+    CHECK_OK(ctx, wear_scene_series(s, "elastic", &nrows, &ncols, &data, &cols));
+    /* the resultant of the nodal loads (series field_force_z) is the 1 kN given, counted once */
+    CHECK_CLOSE(data[15], -1000, 1e-9, "resultant of the moved midside force");
     wear_scene_destroy(&s);
   }
   CHECK(mid >= 0 && u[0] < 0);
