@@ -741,6 +741,60 @@ static void chisel(WearCtx *ctx, const ChiselCfg *cfg, int quick) {
     }
 }
 
+/* Cost of mapping a surface force field (surface_load.c) against a node field of the same
+ * total, on the plate with its whole boundary as the surface: the re-solve (second step, factor
+ * reused) with each, medians of three; the difference is the mapping.  To stderr (the log). */
+static double resolve_time(WearCtx *ctx, int ny, int surface, int64_t *ntri) {
+  WearMesh *m = plate(ctx, ny, 1);
+  WearScene *s = NULL;
+  WearEffect *e;
+  WearField *f;
+  if (!m || wear_scene_create(ctx, &s))
+    return NAN;
+  wear_scene_set_mesh(s, &m);
+  if (surface) {
+    WearSurface *sf;
+    wear_scene_surface_from_mesh(s, "tool", NULL, &sf);
+    wear_scene_add_field(s, "load", "N", WEAR_LOC_SURFACE, 3, "tool", &f);
+    *ntri = wear_surface_tri_count(sf);
+  } else {
+    wear_scene_add_field(s, "load", "N", WEAR_LOC_NODE, 3, NULL, &f);
+  }
+  double *F = wear_field_data(f);
+  for (int64_t i = 0; i < wear_field_count(f); i++)
+    F[3 * i + 2] = -1.0;
+  wear_scene_add_effect(s, "elastic", "elastic", &e);
+  wear_effect_set_int(e, "order", 1);
+  wear_effect_set_string(e, "fixed", "mount");
+  wear_effect_set_string(e, "force_field", "load");
+  double t[3];
+  if (wear_scene_setup(s) || wear_scene_step(s)) {
+    fprintf(stderr, "elastic_accuracy: %s\n", wear_ctx_last_error(ctx));
+    wear_scene_destroy(&s);
+    return NAN;
+  }
+  for (int r = 0; r < 3; r++) {
+    F[2] *= 1.5; /* a new load: the factor is reused */
+    double t0 = now();
+    wear_scene_step(s);
+    t[r] = now() - t0;
+  }
+  wear_scene_destroy(&s);
+  return median3(t, 3);
+}
+
+static void surface_map(WearCtx *ctx, int quick) {
+  const int ny[] = {5, 10, 20, 30};
+  for (int i = 0; i < (quick ? 2 : 4); i++) {
+    int64_t ntri = 0;
+    double ts = resolve_time(ctx, ny[i], 1, &ntri), tn = resolve_time(ctx, ny[i], 0, &ntri);
+    fprintf(stderr, "surface map: plate ny = %d, %lld surface triangles on as many boundary "
+            "faces: re-solve with the surface field %.4f s, with a node field %.4f s, mapping "
+            "%.4f s (%.2f us per triangle)\n", ny[i], (long long)ntri, ts, tn, ts - tn,
+            1e6 * (ts - tn) / (double)ntri);
+  }
+}
+
 int main(int argc, char **argv) {
   int quick = 0, only_chisel = 0, le10_once = 0, probe_given = 0;
   ChiselCfg cc = {NULL, "mount", "tip: -2e6, 0, -5e6", {0.160, 0.020, 0.020}, 1, 400000};
@@ -795,6 +849,8 @@ int main(int argc, char **argv) {
   }
   if (only_chisel) {
     chisel(ctx, &cc, quick);
+    if (!cc.text)
+      surface_map(ctx, quick);
     wear_ctx_destroy(&ctx);
     return 0;
   }
@@ -855,6 +911,7 @@ int main(int argc, char **argv) {
       }
   }
   chisel(ctx, &cc, quick);
+  surface_map(ctx, quick);
   wear_ctx_destroy(&ctx);
   return 0;
 }
