@@ -6,3 +6,9 @@ foreach what : ['block', 'volume', 'band', 'through', 'hardness', 'steps', 'chot
   test('archard_' + what, test_archard, args: [what], env: test_env, suite: 'plugins',
     timeout: 60, depends: [wear_plugin_archard, wear_plugin_decay])
 endforeach
+# The sphere scar law: a contact model on the ball's mesh writes the fields per window
+# (scar_model.h); three meshes, a few seconds.
+test_archard_scar = executable('test_archard_scar', 'test_archard_scar.c',
+  dependencies: [wear_dep, m_dep])
+test('archard_scar', test_archard_scar, env: test_env, suite: 'plugins', timeout: 120,
+  depends: [wear_plugin_archard])
