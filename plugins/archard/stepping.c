@@ -2,6 +2,7 @@
  * refuse a step (a flipped triangle or tet, a node that would wear through the part). */
 #include <math.h>
 #include <stddef.h>
+#include <stdlib.h>
 
 #include "archard.h"
 
@@ -44,14 +45,113 @@ static double ray_hit(const double *o, const double *d, const double *a, const d
   return t > 0 ? t : INFINITY;
 }
 
-void archard_thickness(const ArchardGeom *g, const double *rate, const double *dir,
-                       double *thick) {
-  for (int64_t i = 0; i < g->nn; i++) {
-    thick[i] = INFINITY;
-    if (!(rate[i] > 0))
-      continue;
-    const double *o = g->xyz + 3 * i, *d = dir + 3 * i;
+/* A uniform grid of buckets over the surface's bounding box; each triangle is listed in the
+ * buckets its bounding box overlaps, so a ray only tests the triangles of the buckets it
+ * crosses (walked in order along the ray, stopping once a hit is nearer than the next bucket):
+ * O(nodes x triangles per bucket crossed) instead of O(nodes x triangles). */
+typedef struct Buckets {
+  double lo[3], h;
+  int64_t n[3];
+  int64_t *off, *tri; /* CSR: bucket -> triangles */
+} Buckets;
+
+static int64_t bucket_coord(const Buckets *b, int k, double x) {
+  int64_t c = (int64_t)floor((x - b->lo[k]) / b->h);
+  return c < 0 ? 0 : c >= b->n[k] ? b->n[k] - 1 : c;
+}
+
+static int buckets_build(Buckets *b, const ArchardGeom *g) {
+  double hi[3] = {-INFINITY, -INFINITY, -INFINITY}, area = 0;
+  for (int k = 0; k < 3; k++)
+    b->lo[k] = INFINITY;
+  for (int64_t i = 0; i < g->nn; i++)
+    for (int k = 0; k < 3; k++) {
+      b->lo[k] = fmin(b->lo[k], g->xyz[3 * i + k]);
+      hi[k] = fmax(hi[k], g->xyz[3 * i + k]);
+    }
+  for (int64_t t = 0; t < g->nt; t++)
+    area += g->area[t];
+  /* buckets about two triangles across, at most ~8 per triangle */
+  double ext = fmax(hi[0] - b->lo[0], fmax(hi[1] - b->lo[1], hi[2] - b->lo[2]));
+  b->h = fmax(2 * sqrt(2 * area / (double)(g->nt > 0 ? g->nt : 1)), ext / 256);
+  if (!(b->h > 0))
+    b->h = 1;
+  for (;;) {
+    double cells = 1;
+    for (int k = 0; k < 3; k++) {
+      b->n[k] = (int64_t)floor((hi[k] - b->lo[k]) / b->h) + 1;
+      cells *= (double)b->n[k];
+    }
+    if (cells <= 8.0 * (double)g->nt + 64)
+      break;
+    b->h *= 1.25;
+  }
+  const int64_t nc = b->n[0] * b->n[1] * b->n[2];
+  b->off = calloc((size_t)nc + 1, sizeof *b->off);
+  if (!b->off)
+    return -1;
+  for (int pass = 0; pass < 2; pass++) {
     for (int64_t t = 0; t < g->nt; t++) {
+      const int64_t *v = g->tris + 3 * t;
+      int64_t c0[3], c1[3];
+      for (int k = 0; k < 3; k++) {
+        double a = g->xyz[3 * v[0] + k], bb = g->xyz[3 * v[1] + k], c = g->xyz[3 * v[2] + k];
+        c0[k] = bucket_coord(b, k, fmin(a, fmin(bb, c)) - 1e-9 * b->h);
+        c1[k] = bucket_coord(b, k, fmax(a, fmax(bb, c)) + 1e-9 * b->h);
+      }
+      for (int64_t z = c0[2]; z <= c1[2]; z++)
+        for (int64_t y = c0[1]; y <= c1[1]; y++)
+          for (int64_t x = c0[0]; x <= c1[0]; x++) {
+            const int64_t cell = (z * b->n[1] + y) * b->n[0] + x;
+            if (pass == 0)
+              b->off[cell + 1]++;
+            else
+              b->tri[b->off[cell]++] = t;
+          }
+    }
+    if (pass == 0) {
+      for (int64_t c = 0; c < nc; c++)
+        b->off[c + 1] += b->off[c];
+      b->tri = malloc((size_t)(b->off[nc] > 0 ? b->off[nc] : 1) * sizeof *b->tri);
+      if (!b->tri) {
+        free(b->off);
+        return -1;
+      }
+    } else {
+      for (int64_t c = nc; c > 0; c--) /* the fill shifted each start to the next */
+        b->off[c] = b->off[c - 1];
+      b->off[0] = 0;
+    }
+  }
+  return 0;
+}
+
+/* The nearest triangle (not touching node i) the ray o + h d leaves the material through:
+ * walk the buckets along the ray (Amanatides and Woo's traversal). */
+static double ray_cast(const ArchardGeom *g, const Buckets *b, int64_t i, const double *o,
+                       const double *d) {
+  int64_t c[3], step[3];
+  double tmax[3], tdelta[3];
+  for (int k = 0; k < 3; k++) {
+    c[k] = bucket_coord(b, k, o[k]);
+    if (d[k] > 0) {
+      step[k] = 1;
+      tmax[k] = (b->lo[k] + (double)(c[k] + 1) * b->h - o[k]) / d[k];
+      tdelta[k] = b->h / d[k];
+    } else if (d[k] < 0) {
+      step[k] = -1;
+      tmax[k] = (b->lo[k] + (double)c[k] * b->h - o[k]) / d[k];
+      tdelta[k] = -b->h / d[k];
+    } else {
+      step[k] = 0;
+      tmax[k] = tdelta[k] = INFINITY;
+    }
+  }
+  double best = INFINITY;
+  for (;;) {
+    const int64_t cell = (c[2] * b->n[1] + c[1]) * b->n[0] + c[0];
+    for (int64_t j = b->off[cell]; j < b->off[cell + 1]; j++) {
+      const int64_t t = b->tri[j];
       const int64_t *v = g->tris + 3 * t;
       if (v[0] == i || v[1] == i || v[2] == i)
         continue;
@@ -59,9 +159,56 @@ void archard_thickness(const ArchardGeom *g, const double *rate, const double *d
       if (d[0] * n[0] + d[1] * n[1] + d[2] * n[2] <= 1e-6)
         continue; /* entering material, not leaving it */
       double h = ray_hit(o, d, g->xyz + 3 * v[0], g->xyz + 3 * v[1], g->xyz + 3 * v[2]);
-      if (h < thick[i])
-        thick[i] = h;
+      if (h < best)
+        best = h;
     }
+    const int k = tmax[0] < tmax[1] ? (tmax[0] < tmax[2] ? 0 : 2) : (tmax[1] < tmax[2] ? 1 : 2);
+    /* a hit nearer than this bucket's far side cannot be beaten by a later bucket (a little
+     * slack for hits on the face between two buckets) */
+    if (best <= tmax[k] - 1e-12 * b->h || !isfinite(tmax[k]))
+      break;
+    c[k] += step[k];
+    if (c[k] < 0 || c[k] >= b->n[k])
+      break;
+    tmax[k] += tdelta[k];
+  }
+  return best;
+}
+
+/* Without the buckets (out of memory): every triangle. */
+static double ray_cast_all(const ArchardGeom *g, int64_t i, const double *o, const double *d) {
+  double best = INFINITY;
+  for (int64_t t = 0; t < g->nt; t++) {
+    const int64_t *v = g->tris + 3 * t;
+    if (v[0] == i || v[1] == i || v[2] == i)
+      continue;
+    const double *n = g->normal + 3 * t;
+    if (d[0] * n[0] + d[1] * n[1] + d[2] * n[2] <= 1e-6)
+      continue;
+    double h = ray_hit(o, d, g->xyz + 3 * v[0], g->xyz + 3 * v[1], g->xyz + 3 * v[2]);
+    if (h < best)
+      best = h;
+  }
+  return best;
+}
+
+void archard_thickness(const ArchardGeom *g, const double *rate, const double *dir,
+                       double *thick) {
+  int64_t moving = 0;
+  for (int64_t i = 0; i < g->nn; i++)
+    moving += rate[i] > 0;
+  Buckets b = {0};
+  const int use = moving > 0 && buckets_build(&b, g) == 0;
+  for (int64_t i = 0; i < g->nn; i++) {
+    thick[i] = INFINITY;
+    if (!(rate[i] > 0))
+      continue;
+    const double *o = g->xyz + 3 * i, *d = dir + 3 * i;
+    thick[i] = use ? ray_cast(g, &b, i, o, d) : ray_cast_all(g, i, o, d);
+  }
+  if (use) {
+    free(b.off);
+    free(b.tri);
   }
 }
 
