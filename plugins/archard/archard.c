@@ -851,7 +851,7 @@ static int archard_step(WearEffect *e, void *state, WearScene *scene, double *ad
           }
         }
       }
-    int64_t bad = -1;
+    int64_t bad = -1, fold = -1;
     int bad_kind = 0;
     const double ds_full = ds;
     if (wt < 0) {
@@ -861,7 +861,7 @@ static int archard_step(WearEffect *e, void *state, WearScene *scene, double *ad
         propose(a, ds);
         int64_t which = -1;
         kind = 0;
-        if (archard_surface_inverts(&a->g, a->x_new, &which))
+        if (archard_surface_inverts(&a->g, a->x_new, a->x0, &which))
           kind = REASON_TRIANGLE;
         else if (a->mesh && a->move_mesh && a->ntet_list) {
           propose_mesh(a);
@@ -895,6 +895,7 @@ static int archard_step(WearEffect *e, void *state, WearScene *scene, double *ad
           if (a->rate[a->g.tris[3 * bad + k]] > a->rate[wt])
             wt = a->g.tris[3 * bad + k];
         s_wt = a->p.s;
+        fold = bad;
       }
     }
     if (wt >= 0) {
@@ -909,13 +910,22 @@ static int archard_step(WearEffect *e, void *state, WearScene *scene, double *ad
         }
       char rl[96];
       region_label(a, rid, rl, sizeof rl);
-      snprintf(a->p.worn_msg, sizeof a->p.worn_msg,
-               "worn through at s = %.6g km at region %s (surface '%s', node %lld: %.4g mm of "
-               "material left along its inward normal, receding %.4g mm/km); the last valid "
-               "shape, at s = %.6g km, is kept",
-               s_wt / 1000, rl, wear_surface_name(a->surf), (long long)wt,
-               isfinite(a->thick[wt]) ? (a->thick[wt] - min_thick) * 1e3 : 0.0,
-               a->rate[wt] * 1e6, a->p.s / 1000);
+      if (fold >= 0)
+        snprintf(a->p.worn_msg, sizeof a->p.worn_msg,
+                 "worn through at s = %.6g km at region %s (surface '%s', node %lld: triangle "
+                 "%lld would fold over however short the step, the worn faces meeting or a "
+                 "worn edge passing the next nodes; receding %.4g mm/km); the last valid "
+                 "shape, at s = %.6g km, is kept (remesh the surface to go on)",
+                 s_wt / 1000, rl, wear_surface_name(a->surf), (long long)wt, (long long)fold,
+                 a->rate[wt] * 1e6, a->p.s / 1000);
+      else
+        snprintf(a->p.worn_msg, sizeof a->p.worn_msg,
+                 "worn through at s = %.6g km at region %s (surface '%s', node %lld: %.4g mm of "
+                 "material left along its inward normal, receding %.4g mm/km); the last valid "
+                 "shape, at s = %.6g km, is kept",
+                 s_wt / 1000, rl, wear_surface_name(a->surf), (long long)wt,
+                 isfinite(a->thick[wt]) ? (a->thick[wt] - min_thick) * 1e3 : 0.0,
+                 a->rate[wt] * 1e6, a->p.s / 1000);
       a->p.worn_through = 1;
       break;
     }

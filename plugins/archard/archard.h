@@ -109,9 +109,11 @@ double archard_recession_limit(const ArchardGeom *g, const double *rate, double 
 void archard_thickness(const ArchardGeom *g, const double *rate, const double *dir,
                        double *thick);
 
-/* 1 when moving the nodes to xnew would flip or collapse a surface triangle (its normal
- * turned by 90 degrees or more); *tri gets the first. */
-int archard_surface_inverts(const ArchardGeom *g, const double *xnew, int64_t *tri);
+/* 1 when moving the nodes to xnew would flip or collapse a surface triangle: its normal
+ * turned by 90 degrees or more from the current one, or (xref not NULL) from the one it had
+ * at the reference positions xref (the setup shape); *tri gets the first. */
+int archard_surface_inverts(const ArchardGeom *g, const double *xnew, const double *xref,
+                            int64_t *tri);
 
 /* 1 when one of the listed tets (nodes_per_tet >= 4, corners first), moved to x_new, would
  * flip or keep less than keep (a fraction) of its reference volume ref[k]; *tet gets it. */

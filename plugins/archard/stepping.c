@@ -212,17 +212,32 @@ void archard_thickness(const ArchardGeom *g, const double *rate, const double *d
   }
 }
 
-int archard_surface_inverts(const ArchardGeom *g, const double *xnew, int64_t *tri) {
+static void tri_cross(const double *x, const int64_t *v, double n[3]) {
+  const double *a = x + 3 * v[0], *b = x + 3 * v[1], *c = x + 3 * v[2];
+  double ab[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+  double ac[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+  n[0] = ab[1] * ac[2] - ab[2] * ac[1];
+  n[1] = ab[2] * ac[0] - ab[0] * ac[2];
+  n[2] = ab[0] * ac[1] - ab[1] * ac[0];
+}
+
+int archard_surface_inverts(const ArchardGeom *g, const double *xnew, const double *xref,
+                            int64_t *tri) {
   for (int64_t t = 0; t < g->nt; t++) {
     const int64_t *v = g->tris + 3 * t;
-    const double *a = xnew + 3 * v[0], *b = xnew + 3 * v[1], *c = xnew + 3 * v[2];
-    double ab[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-    double ac[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-    double n[3] = {ab[1] * ac[2] - ab[2] * ac[1], ab[2] * ac[0] - ab[0] * ac[2],
-                   ab[0] * ac[1] - ab[1] * ac[0]};
+    double n[3], r[3];
+    tri_cross(xnew, v, n);
     const double *n0 = g->normal + 3 * t;
     /* 2 A_new cos(angle) must stay above a small fraction of 2 A_old */
-    if (n[0] * n0[0] + n[1] * n0[1] + n[2] * n0[2] <= 1e-3 * 2 * g->area[t]) {
+    int bad = n[0] * n0[0] + n[1] * n0[1] + n[2] * n0[2] <= 1e-3 * 2 * g->area[t];
+    if (!bad && xref) {
+      /* and the turn since the reference shape: steps of less than 90 degrees each can fold
+       * a triangle over in a few (a worn edge passing the next row of nodes) */
+      tri_cross(xref, v, r);
+      const double lr = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+      bad = lr > 0 && n[0] * r[0] + n[1] * r[1] + n[2] * r[2] <= 1e-3 * 2 * g->area[t] * lr;
+    }
+    if (bad) {
       *tri = t;
       return 1;
     }

@@ -1,0 +1,344 @@
+/* A step that would invert a triangle, or collapse a tet under the surface, is shrunk (halved)
+ * and not taken; when no step is short enough the run stops with a message and the last valid
+ * shape.  Two hand-made shapes where the recession limit (a fraction of the shortest edge)
+ * allows a step the mesh cannot follow:
+ *   corner: a 90 degree edge between two worn faces, with an obtuse triangle at each edge node
+ *           (the edge moves along its bisector, by sqrt(2) times the faces' recession, past
+ *           the next row of nodes);
+ *   tet:    a cube meshed as a star of tets about one interior node just under the worn top
+ *           (the top recedes past it while its edges are long).
+ * The effect reads prescribed contact fields (sum F_n d_t per triangle), as from a DEM
+ * window. */
+#include <stdio.h>
+
+#include "../check.h"
+#include "wear/wear.h"
+
+#define MM 1e-3
+
+static const double W = 1e-12, P = 1e5; /* depth rate W p = 1e-7 m per metre of travel */
+
+static void log_fn(void *user, int level, const char *message) {
+  (void)user;
+  if (getenv("ARCHARD_TEST_VERBOSE") || level >= WEAR_LOG_ERROR)
+    fprintf(stderr, "[log %d] %s\n", level, message);
+}
+
+static double tri_normal(const double *x, const int64_t *v, double n[3]) {
+  const double *a = x + 3 * v[0], *b = x + 3 * v[1], *c = x + 3 * v[2];
+  double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+  double w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+  n[0] = u[1] * w[2] - u[2] * w[1];
+  n[1] = u[2] * w[0] - u[0] * w[2];
+  n[2] = u[0] * w[1] - u[1] * w[0];
+  return 0.5 * sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+}
+
+/* Column col of series 'archard', row r. */
+static double series_at(WearScene *s, const char *col, int64_t r) {
+  int64_t nrows;
+  int ncols;
+  const double *d;
+  const char *cols;
+  if (wear_scene_series(s, "archard", &nrows, &ncols, &d, &cols) != WEAR_OK || r >= nrows)
+    return NAN;
+  int k = 0;
+  for (const char *c = cols; c && *c; k++) {
+    if (!strncmp(c, col, strlen(col)) && c[strlen(col)] == '[')
+      return d[r * ncols + k];
+    c = strchr(c, ',');
+    if (!c)
+      break;
+    c++;
+  }
+  return NAN;
+}
+
+static int64_t series_rows(WearScene *s) {
+  int64_t nrows = 0;
+  int ncols;
+  const double *d;
+  const char *cols;
+  if (wear_scene_series(s, "archard", &nrows, &ncols, &d, &cols) != WEAR_OK)
+    return 0;
+  return nrows;
+}
+
+/* The worn triangles get sum F_n d_t = p A L over a window of L = 1 m. */
+static void prescribe(WearCtx *ctx, WearScene *s, WearSurface *surf, const unsigned char *worn) {
+  WearField *fs, *imp;
+  CHECK_OK(ctx, wear_scene_add_field(s, "contact_force_slip", "N m", WEAR_LOC_SURFACE, 1,
+                                     wear_surface_name(surf), &fs));
+  CHECK_OK(ctx, wear_scene_add_field(s, "normal_impulse", "N s", WEAR_LOC_SURFACE, 1,
+                                     wear_surface_name(surf), &imp));
+  const double *x = wear_surface_nodes(surf);
+  const int64_t *t = wear_surface_tris(surf);
+  for (int64_t k = 0; k < wear_surface_tri_count(surf); k++) {
+    double n[3];
+    const double A = tri_normal(x, t + 3 * k, n);
+    wear_field_data(fs)[k] = worn[k] ? P * A * 1.0 : 0;
+    wear_field_data(imp)[k] = worn[k] ? P * A * 1e-3 : 0;
+  }
+}
+
+static void set_effect(WearCtx *ctx, WearEffect *e, double frac, double outer) {
+  CHECK_OK(ctx, wear_effect_set_real(e, "W", W));
+  CHECK_OK(ctx, wear_effect_set_real(e, "window_distance", 1.0));
+  CHECK_OK(ctx, wear_effect_set_real(e, "recession_fraction", frac));
+  CHECK_OK(ctx, wear_effect_set_real(e, "target_distance", 1e6));
+  CHECK_OK(ctx, wear_effect_set_real(e, "max_step", outer));
+  CHECK_OK(ctx, wear_effect_set_real(e, "min_step", outer));
+}
+
+/* Every triangle keeps its orientation: the smallest of n_new . n_old / (|n_old|^2), i.e.
+ * area ratio times cos(turn). */
+static double min_orientation(const double *x_old, const double *x_new, const int64_t *tris,
+                              int64_t nt) {
+  double worst = INFINITY;
+  for (int64_t k = 0; k < nt; k++) {
+    double n0[3], n1[3];
+    tri_normal(x_old, tris + 3 * k, n0);
+    tri_normal(x_new, tris + 3 * k, n1);
+    worst = fmin(worst, (n0[0] * n1[0] + n0[1] * n1[1] + n0[2] * n1[2]) /
+                            (n0[0] * n0[0] + n0[1] * n0[1] + n0[2] * n0[2]));
+  }
+  return worst;
+}
+
+/* (1) The corner.  Two faces at +-45 degrees from the vertical meet at a ridge along y (the
+ * ridge at z = 0); on each face, the ridge row R (y = 0..4 mm), a row A at delta down the face
+ * (y = 0.5..3.5 mm) and a row B at 1 mm (y = 0..4 mm).  Both faces wear at the depth rate
+ * w = W p.  A ridge node moves along the bisector at sqrt(2) w (the exact corner motion): in
+ * each face's frame w along the face towards row A and w into it; row A moves w into the face.
+ * The triangle (R_k, A_k-1, A_k), of height delta from R_k, flips once w ds >= delta.  The
+ * recession limit allows w ds_full = frac sqrt(0.25 + delta^2) mm / sqrt(2) (R's shortest edge
+ * R-A at rate sqrt(2) w): 0.178 mm at frac = 0.5, so the step is halved twice, to 0.0445 mm
+ * < delta = 0.06 mm. */
+static void test_corner(void) {
+  const double delta = 0.06, frac = 0.5, c45 = sqrt(0.5);
+  double xyz[2 * 14 * 3];
+  int64_t tris[2 * 18 * 3];
+  int nn = 0, nt = 0;
+  int64_t R[5], A[2][4], B[2][5];
+  for (int k = 0; k < 5; k++) {
+    double *p = xyz + 3 * nn;
+    p[0] = 0, p[1] = k * MM, p[2] = 0;
+    R[k] = nn++;
+  }
+  for (int f = 0; f < 2; f++) {
+    const double sx = f == 0 ? 1 : -1; /* face 0 at x > 0, face 1 at x < 0 */
+    for (int k = 0; k < 4; k++) {
+      double *p = xyz + 3 * nn;
+      p[0] = sx * delta * c45 * MM, p[1] = (k + 0.5) * MM, p[2] = -delta * c45 * MM;
+      A[f][k] = nn++;
+    }
+    for (int k = 0; k < 5; k++) {
+      double *p = xyz + 3 * nn;
+      p[0] = sx * c45 * MM, p[1] = k * MM, p[2] = -c45 * MM;
+      B[f][k] = nn++;
+    }
+  }
+  for (int f = 0; f < 2; f++) {
+    int64_t list[18][3];
+    int m = 0;
+    for (int k = 0; k < 4; k++) { /* ridge strip */
+      int64_t q[3] = {R[k], A[f][k], R[k + 1]};
+      memcpy(list[m++], q, sizeof q);
+    }
+    for (int k = 1; k < 4; k++) { /* the obtuse triangles at the ridge nodes */
+      int64_t q[3] = {R[k], A[f][k - 1], A[f][k]};
+      memcpy(list[m++], q, sizeof q);
+    }
+    for (int k = 0; k < 4; k++) {
+      int64_t q[3] = {A[f][k], B[f][k], B[f][k + 1]};
+      memcpy(list[m++], q, sizeof q);
+    }
+    for (int k = 0; k < 3; k++) {
+      int64_t q[3] = {A[f][k], B[f][k + 1], A[f][k + 1]};
+      memcpy(list[m++], q, sizeof q);
+    }
+    int64_t e0[3] = {R[0], B[f][0], A[f][0]}, e4[3] = {R[4], A[f][3], B[f][4]};
+    memcpy(list[m++], e0, sizeof e0);
+    memcpy(list[m++], e4, sizeof e4);
+    /* outward: +-x and up, (sx, 0, 1) / sqrt 2 */
+    const double sx = f == 0 ? 1 : -1;
+    for (int k = 0; k < m; k++) {
+      double n[3];
+      tri_normal(xyz, list[k], n);
+      if (n[0] * sx + n[2] < 0) {
+        int64_t s = list[k][1];
+        list[k][1] = list[k][2];
+        list[k][2] = s;
+      }
+      memcpy(tris + 3 * nt++, list[k], sizeof list[k]);
+    }
+  }
+  WearCtx *ctx = NULL;
+  WearScene *s = NULL;
+  WearSurface *surf = NULL;
+  WearEffect *e = NULL;
+  CHECK_OK(NULL, wear_ctx_create(&ctx));
+  wear_ctx_set_log(ctx, log_fn, NULL, WEAR_LOG_DEBUG);
+  CHECK_OK(ctx, wear_scene_create(ctx, &s));
+  CHECK_OK(ctx, wear_scene_add_surface(s, "tool", nn, xyz, nt, tris, NULL, &surf));
+  unsigned char worn[2 * 18];
+  memset(worn, 1, sizeof worn);
+  prescribe(ctx, s, surf, worn);
+  CHECK_OK(ctx, wear_scene_add_effect(s, "archard", "archard", &e));
+  const double w = W * P;
+  const double ds_full = frac * sqrt(0.25 + delta * delta) * MM / sqrt(2.0) / w;
+  set_effect(ctx, e, frac, ds_full);
+  CHECK_OK(ctx, wear_scene_setup(s));
+  CHECK_OK(ctx, wear_scene_step(s));
+  /* the first sub-step, from the series */
+  const double ds0 = series_at(s, "step", 0), reason0 = series_at(s, "reason", 0);
+  const double halvings = log2(ds_full / ds0), rec0 = series_at(s, "max_recession", 0);
+  printf("corner: recession limit %.6g m of travel; first sub-step %.6g m (%.6g halvings, "
+         "reason %.0f), largest recession %.4g mm (sqrt(2) w ds = %.4g mm); after the first "
+         "outer step (%lld sub-steps, s = %.6g m) orientation kept: min n.n_setup/|n_setup|^2 "
+         "= %.3g\n",
+         ds_full, ds0, halvings, reason0, rec0 / MM, sqrt(2.0) * w * ds0 / MM,
+         (long long)series_rows(s), wear_effect_clock(e),
+         min_orientation(xyz, wear_surface_nodes(surf), tris, nt));
+  CHECK(reason0 == 3); /* shrunk for a triangle */
+  /* halved a whole number of times, at least the two the first-order motion needs (the
+   * volume correction at the convex edge moves the ridge a little further) */
+  CHECK_CLOSE(halvings, floor(halvings + 0.5), 1e-9, "the step is halved");
+  CHECK(halvings >= 2 - 1e-9);
+  /* the ridge node recedes at the exact corner rate sqrt(2) w (its faces are flat) */
+  CHECK_CLOSE(rec0 / (sqrt(2.0) * w * ds0), 1, 1e-9, "ridge along the bisector");
+  CHECK(min_orientation(xyz, wear_surface_nodes(surf), tris, nt) > 0);
+  /* carried on, the obtuse triangles get flatter: the steps shrink until none is worth taking,
+   * then the run stops with the message, and the shape is still valid */
+  int rc = WEAR_OK;
+  for (int k = 0; k < 20 && rc == WEAR_OK; k++)
+    rc = wear_scene_step(s);
+  printf("  carried on: stopped at s = %.6g m with \"%s\"\n", wear_effect_clock(e),
+         wear_ctx_last_error(ctx));
+  CHECK(rc == WEAR_ERR_MESH);
+  CHECK(strstr(wear_ctx_last_error(ctx), "would fold over however short the step") != NULL);
+  CHECK(strstr(wear_ctx_last_error(ctx), "the last valid shape") != NULL);
+  int64_t shrunk = 0;
+  for (int64_t r = 0; r < series_rows(s); r++)
+    shrunk += series_at(s, "reason", r) == 3;
+  CHECK(shrunk >= 2);
+  CHECK(min_orientation(xyz, wear_surface_nodes(surf), tris, nt) > 0);
+  wear_scene_destroy(&s);
+  wear_ctx_destroy(&ctx);
+}
+
+static double tet_volume(const double *x, const int64_t *v) {
+  const double *a = x + 3 * v[0], *b = x + 3 * v[1], *c = x + 3 * v[2], *d = x + 3 * v[3];
+  double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+  double w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+  double z[3] = {d[0] - a[0], d[1] - a[1], d[2] - a[2]};
+  return (u[0] * (w[1] * z[2] - w[2] * z[1]) - u[1] * (w[0] * z[2] - w[2] * z[0]) +
+          u[2] * (w[0] * z[1] - w[1] * z[0])) / 6.0;
+}
+
+/* (2) The tet.  A 10 mm cube, its 12 boundary triangles each joined to one interior node P
+ * at eps = 0.5 mm under the top: the two tets under the top are 0.5 mm thin.  The top wears
+ * at w; its corners slide down the unworn sides at w.  The recession limit (0.2 of the
+ * shortest edge, 10 mm) allows 2 mm; a tet under the top may keep no less than 0.1 of its
+ * volume, i.e. the top may come down by less than 0.45 mm: three halvings, to 0.25 mm. */
+static void test_tet(void) {
+  const double L = 10 * MM, eps = 0.5 * MM, frac = 0.2;
+  double xyz[9 * 3];
+  for (int k = 0; k < 8; k++) {
+    xyz[3 * k] = (k & 1) ? L : 0;
+    xyz[3 * k + 1] = (k & 2) ? L : 0;
+    xyz[3 * k + 2] = (k & 4) ? L : 0;
+  }
+  xyz[24] = 0.5 * L, xyz[25] = 0.5 * L, xyz[26] = L - eps;
+  /* faces (outward by the right-hand rule): zmin, zmax, ymin, ymax, xmin, xmax */
+  static const int64_t quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                                      {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  int64_t tris[12 * 3], tets[12 * 4];
+  int32_t region[12];
+  for (int f = 0; f < 6; f++) {
+    const int64_t *q = quads[f];
+    int64_t t0[3] = {q[0], q[1], q[2]}, t1[3] = {q[0], q[2], q[3]};
+    memcpy(tris + 6 * f, t0, sizeof t0);
+    memcpy(tris + 6 * f + 3, t1, sizeof t1);
+    region[2 * f] = region[2 * f + 1] = f;
+  }
+  for (int t = 0; t < 12; t++) {
+    /* P lies inside: (a, c, b, P) has positive volume for an outward (a, b, c) */
+    int64_t v[4] = {tris[3 * t], tris[3 * t + 2], tris[3 * t + 1], 8};
+    memcpy(tets + 4 * t, v, sizeof v);
+  }
+  WearCtx *ctx = NULL;
+  WearScene *s = NULL;
+  WearSurface *surf = NULL;
+  WearEffect *e = NULL;
+  WearMesh *m = NULL;
+  CHECK_OK(NULL, wear_ctx_create(&ctx));
+  wear_ctx_set_log(ctx, log_fn, NULL, WEAR_LOG_DEBUG);
+  CHECK_OK(ctx, wear_scene_create(ctx, &s));
+  CHECK_OK(ctx, wear_mesh_create(ctx, &m));
+  static const char *names[6] = {"zmin", "zmax", "ymin", "ymax", "xmin", "xmax"};
+  for (int f = 0; f < 6; f++) {
+    int32_t id;
+    CHECK_OK(ctx, wear_mesh_add_region(m, names[f], &id));
+  }
+  CHECK_OK(ctx, wear_mesh_set_nodes(m, 9, xyz));
+  CHECK_OK(ctx, wear_mesh_set_tets(m, 12, 4, tets));
+  CHECK_OK(ctx, wear_mesh_set_boundary(m, 12, tris, region));
+  CHECK_OK(ctx, wear_mesh_check(m));
+  CHECK_OK(ctx, wear_scene_set_mesh(s, &m));
+  CHECK_OK(ctx, wear_scene_surface_from_mesh(s, "tool", NULL, &surf));
+  const int64_t nt = wear_surface_tri_count(surf);
+  const int32_t *reg = wear_surface_tri_regions(surf);
+  unsigned char worn[12] = {0};
+  for (int64_t t = 0; t < nt && t < 12; t++)
+    worn[t] = reg[t] == 1; /* zmax */
+  prescribe(ctx, s, surf, worn);
+  CHECK_OK(ctx, wear_scene_add_effect(s, "archard", "archard", &e));
+  const double w = W * P, ds_full = frac * L / w;
+  set_effect(ctx, e, frac, ds_full);
+  CHECK_OK(ctx, wear_scene_setup(s));
+  WearMesh *mesh = wear_scene_mesh(s);
+  double v_ref[12];
+  for (int t = 0; t < 12; t++)
+    v_ref[t] = tet_volume(wear_mesh_nodes(mesh), wear_mesh_tets(mesh) + 4 * t);
+  CHECK_OK(ctx, wear_scene_step(s));
+  const double ds0 = series_at(s, "step", 0), reason0 = series_at(s, "reason", 0);
+  double keep = INFINITY;
+  for (int t = 0; t < 12; t++)
+    keep = fmin(keep, tet_volume(wear_mesh_nodes(mesh), wear_mesh_tets(mesh) + 4 * t) / v_ref[t]);
+  const double depth0 = series_at(s, "max_depth", 0);
+  printf("tet: recession limit %.6g m of travel; first sub-step %.6g m (%.6g of it, reason %.0f): "
+         "top down by %.4g mm (w ds = %.4g mm); after the first outer step (%lld sub-steps) the "
+         "smallest tet keeps %.3g of its volume\n",
+         ds_full, ds0, ds0 / ds_full, reason0, depth0 / MM, w * ds0 / MM,
+         (long long)series_rows(s), keep);
+  CHECK(reason0 == 4); /* shrunk for a tet */
+  CHECK_CLOSE(ds0 / ds_full, 0.125, 1e-12, "three halvings");
+  CHECK_CLOSE(depth0 / (w * ds0), 1, 1e-9, "flat top recedes by w ds");
+  CHECK(keep >= 0.1);
+  CHECK_OK(ctx, wear_mesh_check(mesh));
+  /* carried on: the top closes in on P in ever shorter steps, then the run stops */
+  int rc = WEAR_OK;
+  for (int k = 0; k < 20 && rc == WEAR_OK; k++)
+    rc = wear_scene_step(s);
+  printf("  carried on: stopped at s = %.6g m with \"%s\"\n", wear_effect_clock(e),
+         wear_ctx_last_error(ctx));
+  CHECK(rc == WEAR_ERR_MESH);
+  CHECK(strstr(wear_ctx_last_error(ctx), "reaches the mesh's interior") != NULL);
+  keep = INFINITY;
+  for (int t = 0; t < 12; t++)
+    keep = fmin(keep, tet_volume(wear_mesh_nodes(mesh), wear_mesh_tets(mesh) + 4 * t) / v_ref[t]);
+  CHECK(keep >= 0.1);
+  CHECK_OK(ctx, wear_mesh_check(mesh));
+  wear_scene_destroy(&s);
+  wear_ctx_destroy(&ctx);
+}
+
+int main(int argc, char **argv) {
+  const char *what = argc > 1 ? argv[1] : "all";
+  if (!strcmp(what, "all") || !strcmp(what, "corner"))
+    test_corner();
+  if (!strcmp(what, "all") || !strcmp(what, "tet"))
+    test_tet();
+  CHECK_DONE();
+}
