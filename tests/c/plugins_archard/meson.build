@@ -19,3 +19,10 @@ foreach what : ['corner', 'tet']
   test('archard_shrink_' + what, test_archard_shrink, args: [what], env: test_env,
     suite: 'plugins', timeout: 60, depends: [wear_plugin_archard])
 endforeach
+# Coupled to the real DEM: cycle jumping over DEM windows on a bed of ~230 spheres (~3 s of CPU).
+if is_variable('wear_plugin_dem')
+  test_archard_dem = executable('test_archard_dem', 'test_archard_dem.c',
+    dependencies: [wear_dep, m_dep])
+  test('archard_dem', test_archard_dem, env: test_env, suite: 'plugins', timeout: 120,
+    depends: [wear_plugin_archard, wear_plugin_dem])
+endif
