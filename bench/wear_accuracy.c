@@ -135,6 +135,10 @@ static void row(const char *knob, int nr, double max_step, double frac, double t
 
 int main(int argc, char **argv) {
   const int quick = argc > 1 && !strcmp(argv[1], "--quick");
+  if (argc == 6 && !strcmp(argv[1], "one")) { /* one row: one RINGS MAX_STEP FRACTION TOL */
+    row("one", atoi(argv[2]), atof(argv[3]), atof(argv[4]), atof(argv[5]));
+    return 0;
+  }
   printf("knob,rings,max_step_m,recession_fraction,stats_tolerance,windows,substeps,wall_s,"
          "d_error,profile_error\n");
   /* the number of windows: max_step from far above the stability limit (25 m) to below it */
@@ -151,10 +155,10 @@ int main(int argc, char **argv) {
   const double fracs[] = {0.5, 0.2, 0.1, 0.05, 0.02};
   for (int k = 0; k < (quick ? 3 : 5); k++)
     row("recession_fraction", 12, 100, fracs[k], 0.1);
-  /* the mesh, at a stable max_step (at 100 m the 24-ring mesh goes unstable at the rim and
-   * stops with a worn-through message at 2.9 km) */
+  /* the mesh, at a stable max_step (at 25 m and more the 24-ring mesh goes unstable and
+   * stops with a worn-through message near 2.7-2.9 km) */
   const int rings[] = {6, 12, 24};
   for (int k = 0; k < (quick ? 2 : 3); k++)
-    row("rings", rings[k], 25, 0.2, 0.1);
+    row("rings", rings[k], 12.5, 0.2, 0.1);
   return 0;
 }

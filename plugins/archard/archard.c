@@ -105,7 +105,7 @@ typedef struct Archard {
   uint64_t surf_gen;
   ArchardGeom g;
   int law, stress_unit, refuse_domain, move_mesh;
-  double *q, *q_prev, *rate, *dir, *thick, *x_new, *x0, *tri_h, *edge0, *thick0, *tet_ref, *sweep, *vol_tri, *vol_target;
+  double *q, *q_prev, *rate, *dir, *dir_in, *thick, *x_new, *x0, *tri_h, *edge0, *thick0, *tet_ref, *sweep, *vol_tri, *vol_target;
   unsigned char *fixed, *rigid_tri;
   double *region_h; /* per triangle: override in Pa, or NAN */
   /* mesh link (when the surface is the mesh's boundary) */
@@ -128,6 +128,7 @@ static void archard_free_arrays(Archard *a) {
   free(a->thick);
   free(a->x_new);
   free(a->x0);
+  free(a->dir_in);
   free(a->tri_h);
   free(a->edge0);
   free(a->thick0);
@@ -142,7 +143,7 @@ static void archard_free_arrays(Archard *a) {
   free(a->tri_map);
   free(a->tet_list);
   free(a->mesh_new);
-  a->q = a->q_prev = a->rate = a->dir = a->thick = a->x_new = a->x0 = a->tri_h = NULL;
+  a->q = a->q_prev = a->rate = a->dir = a->dir_in = a->thick = a->x_new = a->x0 = a->tri_h = NULL;
   a->edge0 = a->thick0 = a->tet_ref = a->sweep = a->vol_tri = a->vol_target = NULL;
   a->region_h = a->mesh_new = NULL;
   a->fixed = a->rigid_tri = NULL;
@@ -450,6 +451,7 @@ static int link_surface(WearEffect *e, Archard *a, WearScene *scene) {
   a->rate = calloc(snn, sizeof(double));
   a->thick = calloc(snn, sizeof(double));
   a->dir = calloc(snn * 3, sizeof(double));
+  a->dir_in = calloc(snn * 3, sizeof(double));
   a->x_new = calloc(snn * 3, sizeof(double));
   a->x0 = calloc(snn * 3, sizeof(double));
   a->fixed = calloc(snn, 1);
@@ -459,7 +461,7 @@ static int link_surface(WearEffect *e, Archard *a, WearScene *scene) {
   a->vol_tri = calloc(snt, sizeof(double));
   a->vol_target = calloc(snt, sizeof(double));
   if (!a->sweep || !a->vol_tri || !a->vol_target || !a->edge0 || !a->thick0 || !a->q || !a->q_prev || !a->tri_h || !a->region_h ||
-      !a->rigid_tri || !a->rate || !a->thick || !a->dir || !a->x_new || !a->x0 || !a->fixed)
+      !a->rigid_tri || !a->rate || !a->thick || !a->dir || !a->dir_in || !a->x_new || !a->x0 || !a->fixed)
     return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory for surface '%s'",
                              wear_surface_name(a->surf));
   memcpy(a->x0, a->g.xyz, (size_t)nn * 3 * sizeof(double));
@@ -468,7 +470,7 @@ static int link_surface(WearEffect *e, Archard *a, WearScene *scene) {
    * the scale of one nominal recession (the worn-through test) */
   for (int64_t t = 0; t < nt; t++)
     a->q[t] = a->g.area[t];
-  archard_node_rates(&a->g, a->q, NULL, a->rate, a->dir, NULL);
+  archard_node_rates(&a->g, a->q, NULL, a->rate, a->dir, NULL, NULL);
   archard_thickness(&a->g, a->rate, a->dir, a->thick0);
   for (int64_t i = 0; i < nn; i++)
     a->thick0[i] = fmin(a->thick0[i], a->edge0[i]);
@@ -822,7 +824,7 @@ static int archard_step(WearEffect *e, void *state, WearScene *scene, double *ad
   int64_t nsub = 0, nshrunk = 0, nlimited = 0;
   while (taken < D * (1 - 1e-12)) {
     archard_geom_update(&a->g);
-    archard_node_rates(&a->g, a->q, a->fixed, a->rate, a->dir, a->sweep);
+    archard_node_rates(&a->g, a->q, a->fixed, a->rate, a->dir, a->sweep, a->dir_in);
     int64_t lim_node;
     double ds = archard_recession_limit(&a->g, a->rate, frac, &lim_node);
     int reason = REASON_RECESSION;
@@ -837,7 +839,9 @@ static int archard_step(WearEffect *e, void *state, WearScene *scene, double *ad
      * is less than this step's recession or one nominal recession (recession_fraction of the
      * node's shortest edge or its thickness at setup, whichever is less), so the shape cannot
      * be advanced by a whole step */
-    archard_thickness(&a->g, a->rate, a->dir, a->thick);
+    /* along the direction into the material: a node sliding along an unworn face (dir in
+     * that face's plane) would otherwise graze the next facet of a curved surface */
+    archard_thickness(&a->g, a->rate, a->dir_in, a->thick);
     int64_t wt = -1;
     double s_wt = INFINITY;
     for (int64_t i = 0; i < a->g.nn; i++)

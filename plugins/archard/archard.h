@@ -79,9 +79,12 @@ void archard_geom_update(ArchardGeom *g);
  * volume sum_i r_i D_i equal sum_t q_t to first order.  A node on the rim of an unworn face
  * (q_t = 0) slides within that face's plane (u_i projected onto it), so unworn faces stay
  * planar; a node hemmed in by unworn faces does not move.  Nodes with fixed[i] set (touching
- * a non-wearing region), or with no wear, get r_i = 0.  rate: nn, dir: nn x 3. */
+ * a non-wearing region), or with no wear, get r_i = 0.  rate: nn, dir: nn x 3.  into (nn x 3,
+ * may be NULL) gets the direction before the projection onto unworn faces: it points into the
+ * material where dir may run along an unworn face (the direction the thickness is cast
+ * along). */
 void archard_node_rates(const ArchardGeom *g, const double *q, const unsigned char *fixed,
-                        double *rate, double *dir, double *sweep);
+                        double *rate, double *dir, double *sweep, double *into);
 
 /* The first-order motion xnew = x + rate ds dir conserves the volume to first order only: at
  * a convex edge where two worn faces meet, their removed layers overlap.  The first-order

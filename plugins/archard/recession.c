@@ -78,12 +78,14 @@ void archard_geom_update(ArchardGeom *g) {
 }
 
 void archard_node_rates(const ArchardGeom *g, const double *q, const unsigned char *fixed,
-                        double *rate, double *dir, double *sweep) {
+                        double *rate, double *dir, double *sweep, double *into) {
   for (int64_t i = 0; i < g->nn; i++) {
     rate[i] = 0;
     if (sweep)
       sweep[i] = 0;
     dir[3 * i] = dir[3 * i + 1] = dir[3 * i + 2] = 0;
+    if (into)
+      into[3 * i] = into[3 * i + 1] = into[3 * i + 2] = 0;
     if (fixed && fixed[i])
       continue;
     double vol = 0, u[3] = {0, 0, 0};
@@ -98,6 +100,8 @@ void archard_node_rates(const ArchardGeom *g, const double *q, const unsigned ch
       continue;
     for (int k = 0; k < 3; k++)
       u[k] /= len;
+    for (int k = 0; into && k < 3; k++)
+      into[3 * i + k] = u[k];
     /* A node on the rim of an unworn face slides in that face's plane, so the face stays
      * where it is: u loses its components along the normals of the unworn faces at the node
      * (Gram-Schmidt over their distinct normals). */
