@@ -56,7 +56,12 @@ typedef struct Buckets {
 } Buckets;
 
 static int64_t bucket_coord(const Buckets *b, int k, double x) {
-  int64_t c = (int64_t)floor((x - b->lo[k]) / b->h);
+  const double f = floor((x - b->lo[k]) / b->h);
+  if (!(f > 0)) /* and NaN: no undefined conversion */
+    return 0;
+  if (f >= (double)b->n[k])
+    return b->n[k] - 1;
+  int64_t c = (int64_t)f;
   return c < 0 ? 0 : c >= b->n[k] ? b->n[k] - 1 : c;
 }
 
@@ -66,6 +71,8 @@ static int buckets_build(Buckets *b, const ArchardGeom *g) {
     b->lo[k] = INFINITY;
   for (int64_t i = 0; i < g->nn; i++)
     for (int k = 0; k < 3; k++) {
+      if (!isfinite(g->xyz[3 * i + k]))
+        return -1; /* the full scan then */
       b->lo[k] = fmin(b->lo[k], g->xyz[3 * i + k]);
       hi[k] = fmax(hi[k], g->xyz[3 * i + k]);
     }
