@@ -191,5 +191,12 @@ int main(void) {
       CHECK(r.flat < 3); /* flat to the layer's penetration F / (pi a^2 kw) */
     }
   }
+  /* convergence with refinement: the depth against the faceted ball's own cap (the wear
+   * path's error: the rim triangle that spans flat and sphere) shrinks with the edge, about
+   * first order (-2.6, -1.7, -0.8 %); the law's error mixes it with the faceting of the ball,
+   * of the other sign, so it is only required within 1 % on every mesh */
+  CHECK(fabs(err_facet[1]) < fabs(err_facet[0]) && fabs(err_facet[2]) < fabs(err_facet[1]));
+  /* the edge 4 times finer: first order gives a quarter (measured 0.32); at least a half */
+  CHECK(fabs(err_facet[2]) < 0.5 * fabs(err_facet[0]));
   CHECK_DONE();
 }
