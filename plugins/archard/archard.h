@@ -77,8 +77,10 @@ void archard_geom_update(ArchardGeom *g);
  * sum_t A_t n_t weighted by the local depth q_t / A_t; where the depth is uniform they agree),
  * by rate r_i = V_i / D_i with D_i = sum_t (A_t / 3) (u_i . (-n_t)), which makes the swept
  * volume sum_i r_i D_i equal sum_t q_t to first order.  A node on the rim of an unworn face
- * (q_t = 0) slides within that face's plane (u_i projected onto it), so unworn faces stay
- * planar; a node hemmed in by unworn faces does not move.  Nodes with fixed[i] set (touching
+ * (q_t = 0) that meets the worn ones at an edge (its inward normal more than 30 degrees from
+ * u_i) slides within that face's plane (u_i projected onto it), so such faces stay planar; a
+ * node hemmed in by them does not move.  An unworn face continuing the worn ones smoothly is
+ * not held: it is where the worn region grows (a scar's rim).  Nodes with fixed[i] set (touching
  * a non-wearing region), or with no wear, get r_i = 0.  rate: nn, dir: nn x 3.  into (nn x 3,
  * may be NULL) gets the direction before the projection onto unworn faces: it points into the
  * material where dir may run along an unworn face (the direction the thickness is cast

@@ -6,6 +6,8 @@
 
 #include "archard.h"
 
+#define ARCHARD_SMOOTH_COS 0.8660254037844386 /* cos 30 degrees */
+
 int archard_geom_init(ArchardGeom *g, int64_t nn, double *xyz, int64_t nt, const int64_t *tris) {
   memset(g, 0, sizeof *g);
   g->nn = nn;
@@ -112,6 +114,11 @@ void archard_node_rates(const ArchardGeom *g, const double *q, const unsigned ch
       if (q[t] > 0)
         continue;
       double c[3] = {g->normal[3 * t], g->normal[3 * t + 1], g->normal[3 * t + 2]};
+      /* an unworn face that continues the worn ones smoothly (its inward normal within 30
+       * degrees of u) is not a held edge: it is where the worn region grows into, and sliding
+       * along it would move the node by the depth over the small angle */
+      if (-(c[0] * u[0] + c[1] * u[1] + c[2] * u[2]) > ARCHARD_SMOOTH_COS)
+        continue;
       for (int b = 0; b < nb; b++) {
         double d = c[0] * basis[b][0] + c[1] * basis[b][1] + c[2] * basis[b][2];
         for (int k = 0; k < 3; k++)
