@@ -77,11 +77,16 @@ void archard_geom_update(ArchardGeom *g);
  * sum_t A_t n_t weighted by the local depth q_t / A_t; where the depth is uniform they agree),
  * by rate r_i = V_i / D_i with D_i = sum_t (A_t / 3) (u_i . (-n_t)), which makes the swept
  * volume sum_i r_i D_i equal sum_t q_t to first order.  A node on the rim of an unworn face
- * (q_t = 0) slides within that face's plane (u_i projected onto it), so unworn faces stay
- * planar; a node hemmed in by unworn faces does not move.  Nodes with fixed[i] set (touching
- * a non-wearing region), or with no wear, get r_i = 0.  rate: nn, dir: nn x 3. */
+ * (q_t = 0) that meets the worn ones at an edge (its inward normal more than 30 degrees from
+ * u_i) slides within that face's plane (u_i projected onto it), so such faces stay planar; a
+ * node hemmed in by them does not move.  An unworn face continuing the worn ones smoothly is
+ * not held: it is where the worn region grows (a scar's rim).  Nodes with fixed[i] set (touching
+ * a non-wearing region), or with no wear, get r_i = 0.  rate: nn, dir: nn x 3.  into (nn x 3,
+ * may be NULL) gets the direction before the projection onto unworn faces: it points into the
+ * material where dir may run along an unworn face (the direction the thickness is cast
+ * along). */
 void archard_node_rates(const ArchardGeom *g, const double *q, const unsigned char *fixed,
-                        double *rate, double *dir, double *sweep);
+                        double *rate, double *dir, double *sweep, double *into);
 
 /* The first-order motion xnew = x + rate ds dir conserves the volume to first order only: at
  * a convex edge where two worn faces meet, their removed layers overlap.  The first-order
@@ -109,9 +114,11 @@ double archard_recession_limit(const ArchardGeom *g, const double *rate, double 
 void archard_thickness(const ArchardGeom *g, const double *rate, const double *dir,
                        double *thick);
 
-/* 1 when moving the nodes to xnew would flip or collapse a surface triangle (its normal
- * turned by 90 degrees or more); *tri gets the first. */
-int archard_surface_inverts(const ArchardGeom *g, const double *xnew, int64_t *tri);
+/* 1 when moving the nodes to xnew would flip or collapse a surface triangle: its normal
+ * turned by 90 degrees or more from the current one, or (xref not NULL) from the one it had
+ * at the reference positions xref (the setup shape); *tri gets the first. */
+int archard_surface_inverts(const ArchardGeom *g, const double *xnew, const double *xref,
+                            int64_t *tri);
 
 /* 1 when one of the listed tets (nodes_per_tet >= 4, corners first), moved to x_new, would
  * flip or keep less than keep (a fraction) of its reference volume ref[k]; *tet gets it. */

@@ -6,6 +6,8 @@
 
 #include "archard.h"
 
+#define ARCHARD_SMOOTH_COS 0.8660254037844386 /* cos 30 degrees */
+
 int archard_geom_init(ArchardGeom *g, int64_t nn, double *xyz, int64_t nt, const int64_t *tris) {
   memset(g, 0, sizeof *g);
   g->nn = nn;
@@ -78,12 +80,14 @@ void archard_geom_update(ArchardGeom *g) {
 }
 
 void archard_node_rates(const ArchardGeom *g, const double *q, const unsigned char *fixed,
-                        double *rate, double *dir, double *sweep) {
+                        double *rate, double *dir, double *sweep, double *into) {
   for (int64_t i = 0; i < g->nn; i++) {
     rate[i] = 0;
     if (sweep)
       sweep[i] = 0;
     dir[3 * i] = dir[3 * i + 1] = dir[3 * i + 2] = 0;
+    if (into)
+      into[3 * i] = into[3 * i + 1] = into[3 * i + 2] = 0;
     if (fixed && fixed[i])
       continue;
     double vol = 0, u[3] = {0, 0, 0};
@@ -98,6 +102,8 @@ void archard_node_rates(const ArchardGeom *g, const double *q, const unsigned ch
       continue;
     for (int k = 0; k < 3; k++)
       u[k] /= len;
+    for (int k = 0; into && k < 3; k++)
+      into[3 * i + k] = u[k];
     /* A node on the rim of an unworn face slides in that face's plane, so the face stays
      * where it is: u loses its components along the normals of the unworn faces at the node
      * (Gram-Schmidt over their distinct normals). */
@@ -108,6 +114,11 @@ void archard_node_rates(const ArchardGeom *g, const double *q, const unsigned ch
       if (q[t] > 0)
         continue;
       double c[3] = {g->normal[3 * t], g->normal[3 * t + 1], g->normal[3 * t + 2]};
+      /* an unworn face that continues the worn ones smoothly (its inward normal within 30
+       * degrees of u) is not a held edge: it is where the worn region grows into, and sliding
+       * along it would move the node by the depth over the small angle */
+      if (-(c[0] * u[0] + c[1] * u[1] + c[2] * u[2]) > ARCHARD_SMOOTH_COS)
+        continue;
       for (int b = 0; b < nb; b++) {
         double d = c[0] * basis[b][0] + c[1] * basis[b][1] + c[2] * basis[b][2];
         for (int k = 0; k < 3; k++)
