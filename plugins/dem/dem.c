@@ -58,7 +58,7 @@ static const WearParamSpec params[] = {
 };
 
 static const char *const provides[] = {"contact_force_slip", "slip_distance", "normal_impulse",
-                                       "contact_count", NULL};
+                                       "contact_count", "contact_force", NULL};
 
 static const char *const field_names[4] = {"contact_force_slip", "slip_distance",
                                            "normal_impulse", "contact_count"};
@@ -70,6 +70,7 @@ static void state_free(void *p) {
     return;
   free(s->pair);
   free(s->planes);
+  free(s->acc.tri_impulse);
   for (int k = 0; k < s->nsurf; k++) {
     free(s->surfs[k].x);
     free(s->surfs[k].x_ref);
@@ -277,6 +278,18 @@ static int dem_setup(WearEffect *e, void *state, WearScene *scene) {
     s->acc.slip = slot[1];
     s->acc.impulse = slot[2];
     s->acc.count = slot[3];
+    /* the mean force of the particles on each triangle over the outer step (N, 3 components),
+     * the load the elastic plugin puts on the tool */
+    WearField *ff;
+    rc = wear_scene_add_field(scene, "contact_force", "N", WEAR_LOC_SURFACE, 3,
+                              wear_surface_name(T->s), &ff);
+    if (rc)
+      return rc;
+    s->acc.tri_force = wear_field_data(ff);
+    free(s->acc.tri_impulse);
+    s->acc.tri_impulse = calloc((size_t)(T->ntris ? T->ntris : 1) * 3, sizeof(double));
+    if (!s->acc.tri_impulse)
+      return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory for contact_force");
     s->accum_on = 1;
   }
   DemArrays a;
@@ -458,6 +471,8 @@ static int dem_step(WearEffect *e, void *state, WearScene *scene, double *advanc
     memset(s->acc.impulse, 0, (size_t)nt * sizeof(double));
     memset(s->acc.count, 0, (size_t)nt * sizeof(double));
   }
+  if (s->acc.tri_impulse) /* contact_force is always the mean over this outer step */
+    memset(s->acc.tri_impulse, 0, (size_t)s->surfs[s->tool].ntris * 3 * sizeof(double));
   memset(s->acc.force, 0, sizeof s->acc.force);
   s->acc.contacts = 0;
   for (int k = 0; k < s->nsurf; k++) /* the motion may be changed between outer steps */
@@ -487,6 +502,9 @@ static int dem_step(WearEffect *e, void *state, WearScene *scene, double *advanc
   }
   s->time = t0 + duration;
   *advance = duration;
+  if (s->acc.tri_impulse)
+    for (int64_t k = 0; k < 3 * s->surfs[s->tool].ntris; k++)
+      s->acc.tri_force[k] = s->acc.tri_impulse[k] / duration;
   /* series */
   double ke = 0;
   for (int64_t i = 0; i < a.n; i++) {

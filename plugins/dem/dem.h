@@ -200,6 +200,9 @@ typedef struct DemAccum {
   double *slip;       /* m: sum of |v_t| dt */
   double *impulse;    /* N s: sum of F_n dt */
   double *count;      /* 1: contacts begun */
+  double *tri_impulse; /* N s, 3 per triangle: sum of F dt of the particles on each triangle in
+                        * this outer step (scratch; contact_force = tri_impulse / duration) */
+  double *tri_force;  /* N, 3 per triangle: the contact_force field */
   double force[3];    /* N: sum over steps of the force of the particles on the tool */
   double contacts;    /* sum over steps of the number of particle contacts on the tool */
   int64_t ncontacts_now;

@@ -176,6 +176,9 @@ int dem_forces(DemState *s, const DemArrays *a, double dt_hist, int accumulate, 
           s->acc.impulse[t] += fn * dt_acc;
           if (fresh)
             s->acc.count[t] += 1;
+          if (s->acc.tri_impulse) /* contact_force: the force on the triangle, x dt */
+            for (int m = 0; m < 3; m++)
+              s->acc.tri_impulse[3 * t + m] -= (a->f[3 * i + m] - f_before[m]) * dt_acc;
         }
       }
     }
