@@ -1,0 +1,111 @@
+"""pywear.dem scenes: the soil-bin factory (insertion, settling, measurement, save and reuse),
+the zones and moving window of a tool pass, the static angle test.  They run the dem plugin
+through the public scene API; skipped when the plugin is not built."""
+import math
+
+import numpy as np
+import pytest
+
+import pywear
+from pywear import dem
+
+
+def _dem_available():
+    try:
+        pywear.registry.info("dem")
+        return True
+    except pywear.WearError:
+        return False
+
+
+needs_dem = pytest.mark.skipif(not _dem_available(), reason="dem plugin not built / on path")
+
+
+# ---- measurements against exact geometry ---------------------------------------------------
+def test_solid_fraction_of_a_simple_cubic_lattice_is_pi_over_6():
+    # spheres of radius a touching on a cubic lattice of side 2a: the fraction is pi/6 = 0.5236
+    # exactly in any box of whole cells.  A lattice aligned with the sampling grid is the worst
+    # case (every sphere errs the same way; +1.5 % at a/8); at a/16 it is +0.58 %, so 1 %
+    a = 1e-3
+    g = (np.arange(4) + 0.5) * 2 * a
+    x = np.array(np.meshgrid(g, g, g, indexing="ij")).reshape(3, -1).T
+    phi = dem.solid_fraction(x, np.full(len(x), a), (0, 0, 0), (8 * a,) * 3, spacing=a / 16)
+    assert phi == pytest.approx(math.pi / 6, rel=0.01)
+
+
+def test_bed_height_of_a_flat_layer_is_one_diameter():
+    a = 1e-3
+    g = (np.arange(5) + 0.5) * 2 * a
+    xy = np.array(np.meshgrid(g, g, indexing="ij")).reshape(2, -1).T
+    x = np.column_stack([xy, np.full(len(xy), a)])
+    # every column holds a sphere top at exactly 2a (columns of 2 cells): exact up to round-off
+    assert dem.bed_height(x, np.full(len(x), a), (0, 0, 0), (10 * a, 10 * a, 1), cell=4 * a) \
+        == pytest.approx(2 * a, rel=1e-12)
+
+
+def test_insert_spheres_places_without_overlap_inside_the_box_and_repeats_for_a_seed():
+    lo, hi = np.zeros(3), np.array([0.02, 0.015, 0.03])
+    x, r = dem.insert_spheres(lo, hi, 120, 1.5e-3, (0.95, 1.05), seed=7)
+    assert x.shape == (120, 3) and r.shape == (120,)
+    assert np.all(r >= 0.95 * 1.5e-3) and np.all(r <= 1.05 * 1.5e-3)
+    assert np.all(x - r[:, None] >= lo) and np.all(x + r[:, None] <= hi)
+    d = np.linalg.norm(x[:, None, :] - x[None, :, :], axis=2) - (r[:, None] + r[None, :])
+    np.fill_diagonal(d, np.inf)
+    assert d.min() >= 0  # no overlap at all (the insertion tests every neighbour cell)
+    x2, r2 = dem.insert_spheres(lo, hi, 120, 1.5e-3, (0.95, 1.05), seed=7)
+    assert np.array_equal(x, x2) and np.array_equal(r, r2)
+    x3, _ = dem.insert_spheres(lo, hi, 120, 1.5e-3, (0.95, 1.05), seed=8)
+    assert not np.array_equal(x, x3)
+
+
+@pytest.mark.parametrize("kw, key", [(dict(count=2000), "count"), (dict(radius=-1.0), "radius"),
+                                     (dict(hi=(0.002, 1, 1)), "wider")])
+def test_insert_spheres_refuses_what_cannot_be_placed(kw, key):
+    args = dict(lo=(0, 0, 0), hi=(0.02, 0.02, 0.02), count=10, radius=1.5e-3)
+    args.update(kw)
+    with pytest.raises(pywear.RangeError, match=key):
+        dem.insert_spheres(**args)
+
+
+# ---- the soil-bin factory ------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def small_bin(tmp_path_factory):
+    path = tmp_path_factory.mktemp("bin") / "bin.h5"
+    return dem.soil_bin((0.025, 0.025, 0.015), seed=1, path=path)
+
+
+@needs_dem
+def test_soil_bin_settles_conserves_mass_and_packs_like_a_random_packing(small_bin):
+    b = small_bin
+    assert b.count > 300
+    assert b.settled and b.kinetic_energy_per_particle < 1e-10
+    # no particle was lost or created: the bin is closed on five sides and open at the top
+    assert b.mass == b.inserted_mass
+    # core solid fraction: not above random close packing (0.64, nearly equal spheres cannot
+    # pack denser at random) and not below 0.45 (looser than frictional spheres with rolling
+    # resistance settle under gravity; random loose packing of frictional spheres is ~0.55,
+    # rolling friction lowers it).  The seed's field soil, 1270 kg/m^3 at 2550, is 0.498.
+    assert 0.45 <= b.core_solid_fraction <= 0.64
+    assert b.core_bulk_density == pytest.approx(b.core_solid_fraction * 2550.0, rel=1e-12)
+    # the whole-bed density includes the loose layers at the walls and the rough top: lower
+    assert 0.35 * 2550 < b.bulk_density < b.core_bulk_density
+
+
+@needs_dem
+def test_soil_bin_is_saved_reusable_and_deterministic(small_bin, tmp_path):
+    with pywear.Scene.load(small_bin.path) as s:
+        x = np.array(s.particles.array("position"))
+        assert len(s.particles) == small_bin.count
+        assert float(np.sum(s.particles.array("mass"))) == small_bin.mass
+    again = dem.soil_bin((0.025, 0.025, 0.015), seed=1, path=tmp_path / "again.h5")
+    with pywear.Scene.load(again.path) as s:
+        assert np.array_equal(np.array(s.particles.array("position")), x)  # bit-identical
+    assert again.core_solid_fraction == small_bin.core_solid_fraction
+
+
+@needs_dem
+def test_soil_bin_refuses_bad_sizes():
+    with pytest.raises(pywear.RangeError, match="depth"):
+        dem.soil_bin((0.02, 0.02, -0.01))
+    with pytest.raises(pywear.RangeError, match="insert_fraction"):
+        dem.soil_bin((0.02, 0.02, 0.01), insert_fraction=0.5)
