@@ -4,6 +4,9 @@
 * Soil-bin factory: ``insert_spheres`` (seeded random sequential insertion, no overlaps),
   ``soil_bin`` (insert, settle under gravity until the kinetic energy per particle is below a
   threshold, measure, save), ``solid_fraction`` and ``bed_height`` (measurements).
+* Tool pass: ``tool_pass`` drives a tool surface (e.g. ``plate``) through soil laid out from a
+  saved bin (``SoilSource``), in a full bin or a moving window that inserts settled soil ahead
+  of the tool and removes it behind; statistics over the test zone of ``Zones``.
 
 SI units throughout.  Everything runs through the public scene API (particles, effects,
 series, save); nothing reaches into the plugin.
@@ -16,7 +19,8 @@ import numpy as np
 from .errors import ArgumentError, RangeError
 
 __all__ = ["rayleigh_timestep", "soil_particle", "insert_spheres", "solid_fraction",
-           "bed_height", "SoilBin", "soil_bin", "box_walls"]
+           "bed_height", "SoilBin", "soil_bin", "box_walls", "settle", "SoilSource", "plate",
+           "Zones", "ToolPass", "tool_pass"]
 
 
 def rayleigh_timestep(radius, density, shear_modulus, poisson):
@@ -302,6 +306,275 @@ def soil_bin(size, soil="seed001_soil", seed=1, path=None, particle_density=None
                      particle_density=rho, settle_time=t, kinetic_energy_per_particle=ke,
                      settled=ok, size=(lx, ly, depth), seed=seed, soil=soil)
     if path is not None:
+        scene.text = (f"# soil bin made by pywear.dem.soil_bin\n[soil_bin]\nsoil = \"{soil}\"\n"
+                      f"size = [{lx:.17g}, {ly:.17g}, {depth:.17g}]\nseed = {int(seed)}\n"
+                      f"bed_height = {h:.17g}\nparticle_density = {rho:.17g}\n")
         scene.save(str(path))
+    scene.close()
+    return result
+
+
+# ---- tool pass: soil source, tool, zones, moving window ----------------------------------
+# Overlap (fraction of the radius) accepted where new soil meets old: the contacts of a settled
+# bed overlap by ~1e-3 R (its weight on Hertz springs), a sphere that moved into the new slab's
+# place overlaps far more and is left out.
+_SEAM_TOL = 0.01
+
+class SoilSource:
+    """Settled soil cut in slabs along x from a bin saved by ``soil_bin``.
+
+    The slabs come from the bin's interior in x (``margin`` m from each end wall, default two
+    diameters, so the packing the end walls ordered is left out) at consecutive positions, so
+    consecutive slabs continue the same packing without a seam; after the interior's end the
+    cut starts again at its beginning (one seam per interior length).  y and z are the bin's:
+    a pass uses the bin's floor and side walls."""
+
+    def __init__(self, path, margin=None):
+        from .scene import Scene
+        import tomllib
+        with Scene.load(str(path)) as s:
+            meta = tomllib.loads(s.text or "").get("soil_bin")
+            if not meta:
+                raise ArgumentError(f"SoilSource: {path}: not a bin saved by soil_bin (no "
+                                    f"[soil_bin] in its scene text)")
+            p = s.particles
+            self.x = np.array(p.array("position"))
+            self.r = np.array(p.array("radius"))
+            self.m = np.array(p.array("mass"))
+        self.size = tuple(meta["size"])
+        self.soil = meta["soil"]
+        self.bed_height = float(meta["bed_height"])
+        self.particle_density = float(meta["particle_density"])
+        lx = self.size[0]
+        margin = 4 * float(self.r.max()) if margin is None else float(margin)
+        self.a, self.b = margin, lx - margin
+        if not self.b - self.a > 4 * float(self.r.max()):
+            raise RangeError(f"SoilSource: margin = {margin:g} m leaves no interior in a bin "
+                             f"{lx:g} m long")
+        order = np.argsort(self.x[:, 0], kind="stable")
+        self.x, self.r, self.m = self.x[order], self.r[order], self.m[order]
+        self.cursor = self.a
+        self.dropped = 0  # spheres left out at the seams of a wrap
+
+    def take(self, length):
+        """The next slab, ``length`` m of source, as (positions with x measured from the slab's
+        start, radii, masses)."""
+        parts, done = [], 0.0
+        while done < length - 1e-15:
+            c0 = self.cursor
+            c1 = min(self.b, c0 + (length - done))
+            sel = (self.x[:, 0] >= c0) & (self.x[:, 0] < c1)
+            xs = self.x[sel].copy()
+            xs[:, 0] += done - c0
+            rs, ms = self.r[sel], self.m[sel]
+            if parts:  # after a wrap: drop the spheres that overlap the part before the seam
+                px, pr = parts[-1][0], parts[-1][1]
+                near = px[:, 0] >= done - 4 * float(self.r.max())
+                if np.any(near) and len(rs):
+                    d = np.linalg.norm(xs[:, None, :] - px[near][None, :, :], axis=2)
+                    keep = np.all(d >= rs[:, None] + pr[near][None, :]
+                                  - _SEAM_TOL * rs[:, None], axis=1)
+                    self.dropped += int(np.sum(~keep))
+                    xs, rs, ms = xs[keep], rs[keep], ms[keep]
+            parts.append((xs, rs, ms))
+            done += c1 - c0
+            self.cursor = self.a if c1 >= self.b else c1
+        return (np.concatenate([q[0] for q in parts]), np.concatenate([q[1] for q in parts]),
+                np.concatenate([q[2] for q in parts]))
+
+
+def _add_without_overlap(scene, xs, rs, density, x_from):
+    """Add spheres, dropping those overlapping a particle already in the scene by more than
+    _SEAM_TOL of their radius (only particles
+    with x >= x_from are tested: the new slab's neighbours).  Returns the number dropped."""
+    p = scene.particles
+    keep = np.ones(len(rs), dtype=bool)
+    if len(p):
+        x = np.asarray(p.array("position"))
+        r = np.asarray(p.array("radius"))
+        near = x[:, 0] >= x_from
+        if np.any(near) and len(rs):
+            d = np.linalg.norm(xs[:, None, :] - x[near][None, :, :], axis=2)
+            keep = np.all(d >= rs[:, None] + r[near][None, :] - _SEAM_TOL * rs[:, None],
+                          axis=1)
+    if np.any(keep):
+        p.add(xs[keep], rs[keep], 0, density)
+    return int(np.sum(~keep))
+
+
+def plate(width, length, rake_deg, nw=2, nl=2):
+    """A flat rectangular tool, width (m, along y, centred on y = 0) by length (m, up the
+    plate), its leading (bottom) edge on the y axis, rising backwards at rake_deg from the
+    horizontal: it moves in +x and lifts the soil.  Returns (nodes, tris)."""
+    _positive("plate", "width", width, "m")
+    _positive("plate", "length", length, "m")
+    if not (0 < rake_deg <= 90):
+        raise RangeError(f"plate: rake_deg = {rake_deg!r} deg: must be in (0, 90]")
+    a = math.radians(rake_deg)
+    nodes = []
+    for j in range(nl + 1):
+        s = length * j / nl
+        for i in range(nw + 1):
+            nodes.append((-s * math.cos(a), -width / 2 + width * i / nw, s * math.sin(a)))
+    tris = []
+    for j in range(nl):
+        for i in range(nw):
+            q = j * (nw + 1) + i
+            tris += [(q, q + 1, q + nw + 2), (q, q + nw + 2, q + nw + 1)]
+    return np.array(nodes), np.array(tris, dtype=np.int64)
+
+
+class Zones:
+    """The three zones of seed 001's bin along the travel x: stable [0, stable_end) (the tool
+    enters, the force builds up), test [stable_end, test_end) (steady: statistics come from
+    here), border [test_end, ...) (the end wall's influence).  The seed names the zones but not
+    their sizes; ``Zones.thirds(length)`` splits a bin in equal thirds."""
+
+    def __init__(self, stable_end, test_end):
+        if not (0 <= stable_end < test_end):
+            raise RangeError(f"Zones: stable_end = {stable_end!r} m, test_end = {test_end!r} m: "
+                             f"need 0 <= stable_end < test_end")
+        self.stable_end, self.test_end = float(stable_end), float(test_end)
+
+    @classmethod
+    def thirds(cls, length):
+        return cls(length / 3, 2 * length / 3)
+
+    def of(self, x):
+        """0 stable, 1 test, 2 border for tool positions x (m)."""
+        x = np.asarray(x, dtype=float)
+        return np.where(x < self.stable_end, 0, np.where(x < self.test_end, 1, 2))
+
+
+class ToolPass:
+    """Result of ``tool_pass``: the series rows (time s, tool x m, draft N, vertical force N,
+    contacts, particles), zone of each row, test-zone means with their standard errors (rows
+    are outer steps; the error is the standard deviation of the row means / sqrt(rows), rows
+    being as long as the force's correlation time or longer, stated in the docs),
+    particle_steps (sum over outer steps of particles x substeps), awake_steps (the same for
+    the particles awake, the ones the force loop works on), inserted, removed and
+    dropped counts, and wall time (s)."""
+
+    def __init__(self, **kw):
+        self.__dict__.update(kw)
+
+    def __repr__(self):
+        return (f"<ToolPass draft {self.draft:.3f} +- {self.draft_err:.3f} N, CNSP "
+                f"{self.contacts:.1f} +- {self.contacts_err:.1f}, {self.particle_steps:.3g} "
+                f"particle-steps ({self.awake_steps:.3g} awake), max {self.max_particles} particles>")
+
+
+def tool_pass(source, tool, speed, depth, travel, zones=None, window=None, duration=5e-3,
+              start=None, time_step_fraction=0.15, wall_material="65Mn",
+              **dem_params):
+    """Drive ``tool`` = (nodes, tris) (tool-local: leading edge at x = 0, bottom at z = 0,
+    centred on y = 0, e.g. ``plate``) in +x at ``speed`` (m/s), its bottom ``depth`` (m) below
+    the bed top, through soil from ``source`` (a SoilSource or a bin path), for ``travel`` m.
+
+    start: the leading edge's x at t = 0 (default: two radii before the soil, which starts at
+    x = 0).  window = None: the full bin, soil laid out over [0, start + travel + 2 depth +
+    2 diameters] with end walls at both ends.  window = (behind, ahead) in m: only soil in [x_tool - behind, x_tool + ahead]
+    is simulated; each outer step removes the particles behind and inserts the next slab of
+    settled soil ahead (``SoilSource.take``), so the particle count stays bounded for any
+    travel.  Both lay out the same slabs, so the soil the tool meets is the same.
+    zones: a Zones (default: thirds of the travel), on the tool's leading-edge x.
+    Returns a ToolPass."""
+    import time as _time
+    from .scene import Scene
+    where = "tool_pass"
+    src = source if isinstance(source, SoilSource) else SoilSource(source)
+    speed = _positive(where, "speed", speed, "m/s")
+    depth = _positive(where, "depth", depth, "m")
+    travel = _positive(where, "travel", travel, "m")
+    if not depth < src.bed_height:
+        raise RangeError(f"{where}: depth = {depth:g} m: must be below the bed height "
+                         f"{src.bed_height:g} m")
+    nodes, tris = (np.asarray(t) for t in tool)
+    # leading edge at t = 0: just before the soil, which starts at x = 0
+    start = -2 * float(src.r.max()) if start is None else float(start)
+    back = float(-nodes[:, 0].min())
+    lx_full = start + travel + 2 * depth + 4 * float(src.r.max())
+    zones = zones or Zones(start + travel / 3, start + 2 * travel / 3)
+    lx, ly = lx_full, src.size[1]
+    if window is None:
+        walls = box_walls(lx, ly, ends=True)
+    else:
+        behind, ahead = (float(v) for v in window)
+        if not (behind > back and ahead > 0):
+            raise RangeError(f"{where}: window = {window!r} m: behind must exceed the tool's "
+                             f"length along x ({back:g} m), ahead must be > 0")
+        # the wall at the start of the soil stays (behind the tool, it holds the first slab as
+        # the full bin's does); there is none at the front
+        walls = box_walls(lx, ly, ends=False) + "; 0, 0, 0, 1, 0, 0"
+    scene = Scene()
+    scene.add_effect("dem", "dem", materials=src.soil, wall_material=wall_material, walls=walls,
+                     duration=duration, time_step_fraction=time_step_fraction,
+                     tool="tool", **dem_params)
+    x_tool0 = start
+    tnodes = nodes + np.array([x_tool0, ly / 2, src.bed_height - depth])
+    surf = scene.add_surface("tool", tnodes, tris)
+    surf.set_motion((speed, 0, 0))
+    # slabs are laid from x = rmax (no sphere crosses the wall at x = 0) to lx - rmax
+    rmax = float(src.r.max())
+    inserted = dropped = removed = 0
+    front = lx - rmax if window is None else min(lx - rmax, x_tool0 + window[1])
+    xs, rs, ms = src.take(front - rmax)
+    xs[:, 0] += rmax
+    dropped += _add_without_overlap(scene, xs, rs, src.particle_density, -1.0)
+    inserted += len(rs)
+    scene.setup()
+    nsteps = int(math.ceil(travel / speed / duration))
+    pstep = awake = 0.0
+    maxp = len(scene.particles)
+    t0 = _time.perf_counter()
+    for k in range(nsteps):
+        scene.run(1)
+        row = scene.series("dem")
+        nsub = duration / float(row["substep"][-1])
+        pstep += float(row["particles"][-1]) * nsub
+        awake += (float(row["particles"][-1]) - float(row["sleeping"][-1])) * nsub
+        if window is not None:
+            xt = x_tool0 + speed * float(row["time"][-1])
+            p = scene.particles
+            x = np.asarray(p.array("position"))
+            gone = x[:, 0] < xt - window[0]
+            if np.any(gone):
+                removed += int(np.sum(gone))
+                p.remove(gone)
+            want = min(lx - rmax, xt + window[1] + speed * duration)
+            if want > front + 1e-12:
+                xs, rs, ms = src.take(want - front)
+                xs[:, 0] += front
+                dropped += _add_without_overlap(scene, xs, rs, src.particle_density, front - 4 * rmax)
+                inserted += len(rs)
+                front = want
+        maxp = max(maxp, len(scene.particles))
+    wall = _time.perf_counter() - t0
+    row = scene.series("dem")
+    t = np.asarray(row["time"])
+    xmid = x_tool0 + speed * (t - 0.5 * duration)
+    draft = -np.asarray(row["force_x"])
+    vert = np.asarray(row["force_z"])
+    cont = np.asarray(row["contacts"])
+    zone = zones.of(xmid)
+    test = zone == 1
+
+    def mean_err(v):
+        v = v[test]
+        if len(v) < 2:
+            return float(np.mean(v)) if len(v) else float("nan"), float("nan")
+        return float(np.mean(v)), float(np.std(v, ddof=1) / math.sqrt(len(v)))
+
+    d, de = mean_err(draft)
+    c, ce = mean_err(cont)
+    vz, vze = mean_err(vert)
+    result = ToolPass(time=t, x_tool=xmid, draft_series=draft, vertical_series=vert,
+                      contacts_series=cont, particles_series=np.asarray(row["particles"]),
+                      zone=zone, draft=d, draft_err=de, vertical=vz, vertical_err=vze,
+                      contacts=c, contacts_err=ce, particle_steps=pstep, awake_steps=awake,
+                      max_particles=maxp,
+                      inserted=inserted, removed=removed, dropped=dropped, wall_time=wall,
+                      window=window, speed=speed, depth=depth, travel=travel,
+                      test_rows=int(np.sum(test)))
     scene.close()
     return result

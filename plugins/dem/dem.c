@@ -55,6 +55,12 @@ static const WearParamSpec params[] = {
    "counted and warned about (empty: no limit)"},
   {"series", WEAR_PARAM_STRING, "", 0, "dem", 0, 0, 0, 0, NULL,
    "time series: draft force, contacts on the tool, kinetic energy, ... per outer step"},
+  {"sleep_distance", WEAR_PARAM_REAL, "m", 0, NULL, 0, 1e3, 0, 0, NULL,
+   "particles farther than this from the tool's bounding box that came to rest sleep (frozen, "
+   "their contacts not evaluated) for the next outer step; 0: no sleeping"},
+  {"sleep_speed", WEAR_PARAM_REAL, "m/s", 5e-3, NULL, 0, 100, 1, 0, NULL,
+   "a particle has come to rest when its speed and its spin times its radius are below this; "
+   "a sleeper touched by a particle faster than this wakes"},
 };
 
 static const char *const provides[] = {"contact_force_slip", "slip_distance", "normal_impulse",
@@ -71,6 +77,7 @@ static void state_free(void *p) {
   free(s->pair);
   free(s->planes);
   free(s->acc.tri_impulse);
+  dem_sleep_free(&s->sleep);
   for (int k = 0; k < s->nsurf; k++) {
     free(s->surfs[k].x);
     free(s->surfs[k].x_ref);
@@ -192,6 +199,8 @@ static int dem_setup(WearEffect *e, void *state, WearScene *scene) {
   s->g[1] = wear_effect_real(e, "gravity_y");
   s->g[2] = wear_effect_real(e, "gravity_z");
   s->skin_ratio = wear_effect_real(e, "skin");
+  s->sleep.distance = wear_effect_real(e, "sleep_distance");
+  s->sleep.speed = wear_effect_real(e, "sleep_speed");
   int rc = parse_domain(e, s);
   if (rc)
     return rc;
@@ -477,6 +486,13 @@ static int dem_step(WearEffect *e, void *state, WearScene *scene, double *advanc
   s->acc.contacts = 0;
   for (int k = 0; k < s->nsurf; k++) /* the motion may be changed between outer steps */
     wear_surface_get_motion(s->surfs[k].s, s->surfs[k].v, s->surfs[k].w, s->surfs[k].origin);
+  if (s->sleep.distance > 0) {
+    if (s->nsurf && dem_surfaces_update(s, s->time))
+      return wear_effect_error(e, WEAR_ERR_ARGUMENT, "surface positions failed");
+    if (dem_sleep_update(s, &a, duration))
+      return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory for the sleep flags");
+    dem_sleep_hold(s, &a);
+  }
   const double t0 = s->time;
   for (int64_t k = 0; k < nsub; k++) {
     dem_kick(a.n, a.v, a.w, a.f, a.t, a.m, a.r, 0.5 * dt);
@@ -492,6 +508,8 @@ static int dem_step(WearEffect *e, void *state, WearScene *scene, double *advanc
     rc = dem_forces(s, &a, dt, s->tool >= 0, dt);
     if (rc)
       return wear_effect_error(e, rc, "out of memory in the force loop");
+    if (s->sleep.n)
+      dem_sleep_hold(s, &a);
     dem_kick(a.n, a.v, a.w, a.f, a.t, a.m, a.r, 0.5 * dt);
     s->steps++;
     if ((k & 63) == 63 || k == nsub - 1) {
@@ -520,7 +538,7 @@ static int dem_step(WearEffect *e, void *state, WearScene *scene, double *advanc
     if (rc)
       return rc;
   }
-  double row[15] = {s->time,
+  double row[16] = {s->time,
                     s->acc.force[0] / (double)nsub,
                     s->acc.force[1] / (double)nsub,
                     s->acc.force[2] / (double)nsub,
@@ -534,13 +552,14 @@ static int dem_step(WearEffect *e, void *state, WearScene *scene, double *advanc
                     s->dt,
                     dt,
                     s->dt_limit,
-                    (double)s->rebuilds};
+                    (double)s->rebuilds,
+                    (double)s->sleep.n};
   return wear_scene_series_append(
       scene, wear_effect_string(e, "series"),
       "time[s],force_x[N],force_y[N],force_z[N],contacts[1],contacts_end[1],force_end_x[N],"
       "force_end_y[N],force_end_z[N],kinetic_energy[J],particles[1],time_step[s],"
-      "substep[s],rayleigh_step[s],rebuilds[1]",
-      15, row);
+      "substep[s],rayleigh_step[s],rebuilds[1],sleeping[1]",
+      16, row);
 }
 
 /* ---- checkpoint: header, x_ref, pair and wall histories ----------------------------------- */

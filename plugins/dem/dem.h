@@ -10,6 +10,7 @@
  *   walls.c            plane walls
  *   mesh_contact.c     particle-triangle contact (face / edge / vertex, no double push)
  *   integrate.c        velocity Verlet for translation and rotation
+ *   sleep.c            sleeping of particles far from the tool that came to rest
  *   dem.c              the descriptor, parameters, setup, step, checkpoint
  */
 #ifndef WEAR_DEM_H
@@ -209,6 +210,15 @@ typedef struct DemAccum {
   double tool_force_now[3];
 } DemAccum;
 
+/* sleep.c: particles far from the tool that came to rest (flags set each outer step) */
+typedef struct DemSleep {
+  double distance;   /* m: from the tool's bounding box; <= 0: sleeping off */
+  double speed;      /* m/s: below it (and |w| r below it) a particle has come to rest */
+  uint8_t *flag;     /* per particle index: 1 asleep in this outer step */
+  int32_t *list;     /* the sleepers' indices */
+  int64_t n, cap;
+} DemSleep;
+
 typedef struct DemState {
   DemModel model;
   int nmat;                 /* particle materials; index nmat is the wall material */
@@ -239,6 +249,7 @@ typedef struct DemState {
   DemHistSet hist_w, hist_wn; /* wall and mesh contacts of the last step, and this step's */
   DemAccum acc;
   int accum_on;
+  DemSleep sleep;
 } DemState;
 
 typedef struct DemArrays {
@@ -254,3 +265,9 @@ typedef struct DemArrays {
 int dem_forces(DemState *s, const DemArrays *a, double dt_hist, int accumulate, double dt_acc);
 /* Surface node positions at time t. */
 int dem_surfaces_update(DemState *s, double t);
+/* sleep.c: set the sleep flags for the coming outer step of horizon seconds (zeroes the
+ * sleepers' velocities);
+ * hold the sleepers in place after a force evaluation (zero their force and torque). */
+int dem_sleep_update(DemState *s, const DemArrays *a, double horizon);
+void dem_sleep_hold(const DemState *s, const DemArrays *a);
+void dem_sleep_free(DemSleep *z);

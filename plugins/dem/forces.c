@@ -78,8 +78,11 @@ int dem_forces(DemState *s, const DemArrays *a, double dt_hist, int accumulate, 
   /* particle pairs */
   const int nm1 = s->nmat + 1;
   DemPairs *P = &s->pairs;
+  const uint8_t *asleep = s->sleep.n ? s->sleep.flag : NULL;
   for (int64_t k = 0; k < P->n; k++) {
     const int32_t i = P->i[k], j = P->j[k];
+    if (asleep && asleep[i] && asleep[j]) /* two sleepers: frozen, their contact kept as is */
+      continue;
     const double *xi = a->x + 3 * i, *xj = a->x + 3 * j;
     double d[3] = {xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]};
     const double ri = a->r[i], rj = a->r[j], sum = ri + rj;
@@ -130,6 +133,8 @@ int dem_forces(DemState *s, const DemArrays *a, double dt_hist, int accumulate, 
   double tool_force[3] = {0, 0, 0};
   static const double zero[3] = {0, 0, 0};
   for (int64_t i = 0; i < n; i++) {
+    if (asleep && asleep[i]) /* a sleeper feels nothing (it is held in place) */
+      continue;
     const double *p = a->x + 3 * i;
     const double R = a->r[i];
     for (int w = 0; w < s->nplanes; w++) {

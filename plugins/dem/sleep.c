@@ -1,0 +1,119 @@
+/* Sleeping: particles far from the tool that have come to rest are frozen (not moved, their
+ * contacts with each other and with walls not evaluated) until the tool comes near or a moving
+ * particle touches them.  The flags are worked out afresh at the start of every outer step
+ * from the state alone (positions, velocities, the tool's position), so they need no
+ * bookkeeping when particles are added or removed, and a restart from a checkpoint gives the
+ * same flags.
+ *
+ * A particle sleeps in the coming outer step when
+ *   - its centre is farther than sleep_distance from the box the tool sweeps in the outer
+ *     step (any distance when there is no tool),
+ *   - its speed and its surface spin speed |w| r are below sleep_speed, and
+ *   - no particle that touches it (centres closer than r_i + r_j) is moving faster than
+ *     sleep_speed.
+ * A touch therefore wakes a sleeper at the next outer step: a disturbance spreads into
+ * sleeping soil by one contact per outer step, slower than a tool at 1 m/s or more, so
+ * sleep_distance must cover the soil the tool moves (its zone of influence, a few working
+ * depths; docs/dem.md has the study).  Waking at once inside the outer step was tried: soil
+ * laid out from a saved bin has lost its tangential contact springs (a saved scene holds no
+ * contact history), so each woken particle slides a little and wakes the next, and the whole
+ * bed woke within a few milliseconds.
+ * A sleeper's velocity and spin are set to zero; during the outer step it is a fixed obstacle:
+ * awake particles feel it, it feels nothing (its force and torque are zeroed after each force
+ * evaluation, so the Verlet kick and drift leave it in place). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dem.h"
+
+static double box_distance(const double lo[3], const double hi[3], const double p[3]) {
+  double d2 = 0;
+  for (int k = 0; k < 3; k++) {
+    double d = p[k] < lo[k] ? lo[k] - p[k] : p[k] > hi[k] ? p[k] - hi[k] : 0;
+    d2 += d * d;
+  }
+  return sqrt(d2);
+}
+
+int dem_sleep_update(DemState *s, const DemArrays *a, double horizon) {
+  DemSleep *z = &s->sleep;
+  z->n = 0;
+  if (z->distance <= 0 || a->n == 0)
+    return WEAR_OK;
+  if (a->n > z->cap) {
+    uint8_t *f = realloc(z->flag, (size_t)a->n);
+    int32_t *l = realloc(z->list, (size_t)a->n * sizeof *l);
+    if (f)
+      z->flag = f;
+    if (l)
+      z->list = l;
+    if (!f || !l)
+      return WEAR_ERR_MEMORY;
+    z->cap = a->n;
+  }
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  int have_tool = s->tool >= 0 && s->surfs[s->tool].nnodes > 0;
+  if (have_tool) { /* the box the tool sweeps over the coming outer step */
+    const DemSurface *T = &s->surfs[s->tool];
+    for (int end = 0; end < 2; end++) {
+      if (wear_surface_positions(T->s, s->time + end * horizon, T->x) != WEAR_OK)
+        return WEAR_ERR_ARGUMENT;
+      for (int64_t v = 0; v < T->nnodes; v++)
+        for (int k = 0; k < 3; k++) {
+          lo[k] = fmin(lo[k], T->x[3 * v + k]);
+          hi[k] = fmax(hi[k], T->x[3 * v + k]);
+        }
+    }
+    if (wear_surface_positions(T->s, s->time, T->x) != WEAR_OK)
+      return WEAR_ERR_ARGUMENT;
+  }
+  const double vs2 = z->speed * z->speed;
+  for (int64_t i = 0; i < a->n; i++) {
+    const double *v = a->v + 3 * i, *w = a->w + 3 * i;
+    int still = dem_dot(v, v) < vs2 && dem_dot(w, w) * a->r[i] * a->r[i] < vs2;
+    int far = !have_tool || box_distance(lo, hi, a->x + 3 * i) > z->distance;
+    z->flag[i] = (uint8_t)(still && far);
+  }
+  /* something moving touches it: it stays awake */
+  const DemPairs *P = &s->pairs;
+  for (int64_t k = 0; k < P->n; k++) {
+    const int32_t i = P->i[k], j = P->j[k];
+    if (z->flag[i] == z->flag[j])
+      continue;
+    const double *xi = a->x + 3 * i, *xj = a->x + 3 * j;
+    double d[3] = {xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]};
+    double sum = a->r[i] + a->r[j];
+    if (dem_dot(d, d) >= sum * sum)
+      continue;
+    int32_t sl = z->flag[i] ? i : j, aw = z->flag[i] ? j : i;
+    const double *v = a->v + 3 * aw;
+    if (dem_dot(v, v) >= vs2)
+      z->flag[sl] = 2; /* woken (2 until the end of this pass, so it wakes no other) */
+  }
+  for (int64_t i = 0; i < a->n; i++) {
+    if (z->flag[i] == 1) {
+      z->list[z->n++] = (int32_t)i;
+      memset(a->v + 3 * i, 0, 3 * sizeof(double));
+      memset(a->w + 3 * i, 0, 3 * sizeof(double));
+    } else {
+      z->flag[i] = 0;
+    }
+  }
+  return WEAR_OK;
+}
+
+void dem_sleep_hold(const DemState *s, const DemArrays *a) {
+  const DemSleep *z = &s->sleep;
+  for (int64_t k = 0; k < z->n; k++) {
+    const int32_t i = z->list[k];
+    memset(a->f + 3 * i, 0, 3 * sizeof(double));
+    memset(a->t + 3 * i, 0, 3 * sizeof(double));
+  }
+}
+
+void dem_sleep_free(DemSleep *z) {
+  free(z->flag);
+  free(z->list);
+  memset(z, 0, sizeof *z);
+}
