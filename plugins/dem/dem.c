@@ -486,10 +486,13 @@ static int dem_step(WearEffect *e, void *state, WearScene *scene, double *advanc
   s->acc.contacts = 0;
   for (int k = 0; k < s->nsurf; k++) /* the motion may be changed between outer steps */
     wear_surface_get_motion(s->surfs[k].s, s->surfs[k].v, s->surfs[k].w, s->surfs[k].origin);
+  s->sleep.distance = wear_effect_real(e, "sleep_distance"); /* may change between steps */
+  s->sleep.speed = wear_effect_real(e, "sleep_speed");
+  s->sleep.n = 0;
   if (s->sleep.distance > 0) {
     if (s->nsurf && dem_surfaces_update(s, s->time))
       return wear_effect_error(e, WEAR_ERR_ARGUMENT, "surface positions failed");
-    if (dem_sleep_update(s, &a, duration))
+    if (dem_sleep_update(s, &a, duration, gen))
       return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory for the sleep flags");
     dem_sleep_hold(s, &a);
   }
@@ -587,6 +590,8 @@ static int dem_checkpoint(WearEffect *e, void *state, WearBlob *out) {
     rc = wear_blob_append(out, pp->h, (size_t)pp->n * sizeof *pp->h);
   if (!rc && s->hist_w.n)
     rc = wear_blob_append(out, s->hist_w.h, (size_t)s->hist_w.n * sizeof *s->hist_w.h);
+  if (!rc) /* optional tail: the sleepers touched in the last outer step (particle indices) */
+    rc = dem_sleep_checkpoint(&s->sleep, s->n_ref, out);
   return rc;
 }
 
@@ -599,8 +604,9 @@ static int dem_restore(WearEffect *e, void *state, const void *data, size_t n) {
   memcpy(&h, data, sizeof h);
   size_t want = sizeof h + (size_t)h.n_ref * 3 * sizeof(double) +
                 (size_t)(h.npp + h.nw) * sizeof(DemHist);
+  size_t tail = n > want ? n - want : 0;
   if (h.magic != DEM_CK_MAGIC || h.version != 1 || h.n_ref < 0 || h.npp < 0 || h.nw < 0 ||
-      n != want)
+      n < want)
     return wear_effect_error(e, WEAR_ERR_FORMAT,
                              "checkpoint state: %zu bytes, not a DEM state of version 1", n);
   const char *p = (const char *)data + sizeof h;
@@ -630,6 +636,10 @@ static int dem_restore(WearEffect *e, void *state, const void *data, size_t n) {
   p += (size_t)h.npp * sizeof(DemHist);
   memcpy(s->hist_w.h, p, (size_t)h.nw * sizeof(DemHist));
   s->hist_w.n = h.nw;
+  p += (size_t)h.nw * sizeof(DemHist);
+  if (dem_sleep_restore(&s->sleep, p, tail))
+    return wear_effect_error(e, WEAR_ERR_FORMAT, "checkpoint state: the sleep block (%zu bytes) "
+                             "is not a list of touched particles", tail);
   s->restored = 1;
   s->gen = 0;
   return WEAR_OK;

@@ -216,6 +216,9 @@ typedef struct DemSleep {
   double speed;      /* m/s: below it (and |w| r below it) a particle has come to rest */
   uint8_t *flag;     /* per particle index: 1 asleep in this outer step */
   int32_t *list;     /* the sleepers' indices */
+  uint8_t *touched;  /* per particle index: touched by a moving particle in this outer step */
+  uint64_t gen;      /* particle generation the flags belong to */
+  int restored;      /* touched marks read from a checkpoint: keep them at the first update */
   int64_t n, cap;
 } DemSleep;
 
@@ -268,6 +271,18 @@ int dem_surfaces_update(DemState *s, double t);
 /* sleep.c: set the sleep flags for the coming outer step of horizon seconds (zeroes the
  * sleepers' velocities);
  * hold the sleepers in place after a force evaluation (zero their force and torque). */
-int dem_sleep_update(DemState *s, const DemArrays *a, double horizon);
+int dem_sleep_update(DemState *s, const DemArrays *a, double horizon, uint64_t gen);
 void dem_sleep_hold(const DemState *s, const DemArrays *a);
 void dem_sleep_free(DemSleep *z);
+/* The touched marks across a checkpoint: nothing when there are none (older checkpoints
+ * read the same), else a count and the particle indices. */
+int dem_sleep_checkpoint(const DemSleep *z, int64_t n, WearBlob *out);
+int dem_sleep_restore(DemSleep *z, const void *data, size_t size);
+/* Particles i and j touch and exactly one sleeps: when the other moves faster than
+ * sleep_speed the sleeper is marked to wake at the next outer step (from the force loop). */
+static inline void dem_sleep_touch(DemState *s, const DemArrays *a, int32_t i, int32_t j) {
+  const int32_t sl = s->sleep.flag[i] ? i : j, aw = s->sleep.flag[i] ? j : i;
+  const double *v = a->v + 3 * aw;
+  if (v[0] * v[0] + v[1] * v[1] + v[2] * v[2] >= s->sleep.speed * s->sleep.speed)
+    s->sleep.touched[sl] = 1;
+}

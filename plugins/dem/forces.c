@@ -95,6 +95,8 @@ int dem_forces(DemState *s, const DemArrays *a, double dt_hist, int accumulate, 
       continue;
     }
     P->touch[k] = 1;
+    if (asleep && asleep[i] != asleep[j]) /* a moving particle touching a sleeper wakes it */
+      dem_sleep_touch(s, a, i, j);
     double dist = sqrt(d2);
     double nv[3] = {d[0] / dist, d[1] / dist, d[2] / dist};
     double delta = sum - dist;

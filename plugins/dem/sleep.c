@@ -8,9 +8,13 @@
  * A particle sleeps in the coming outer step when
  *   - its centre is farther than sleep_distance from the box the tool sweeps in the outer
  *     step (any distance when there is no tool),
- *   - its speed and its surface spin speed |w| r are below sleep_speed, and
+ *   - its speed and its surface spin speed |w| r are below sleep_speed, and so is the speed
+ *     its present force would give it over the outer step (|F| duration / m: a sphere at
+ *     the top of a bounce is slow, not at rest), and
  *   - no particle that touches it (centres closer than r_i + r_j) is moving faster than
  *     sleep_speed.
+ * During the outer step the force loop marks each sleeper that a particle faster than
+ * sleep_speed touches (a sphere bouncing on it, say); it is awake in the next outer step.
  * A touch therefore wakes a sleeper at the next outer step: a disturbance spreads into
  * sleeping soil by one contact per outer step, slower than a tool at 1 m/s or more, so
  * sleep_distance must cover the soil the tool moves (its zone of influence, a few working
@@ -36,22 +40,30 @@ static double box_distance(const double lo[3], const double hi[3], const double 
   return sqrt(d2);
 }
 
-int dem_sleep_update(DemState *s, const DemArrays *a, double horizon) {
+int dem_sleep_update(DemState *s, const DemArrays *a, double horizon, uint64_t gen) {
   DemSleep *z = &s->sleep;
   z->n = 0;
   if (z->distance <= 0 || a->n == 0)
     return WEAR_OK;
   if (a->n > z->cap) {
     uint8_t *f = realloc(z->flag, (size_t)a->n);
-    int32_t *l = realloc(z->list, (size_t)a->n * sizeof *l);
     if (f)
       z->flag = f;
+    int32_t *l = realloc(z->list, (size_t)a->n * sizeof *l);
     if (l)
       z->list = l;
-    if (!f || !l)
+    uint8_t *t = realloc(z->touched, (size_t)a->n);
+    if (t)
+      z->touched = t;
+    if (!f || !l || !t)
       return WEAR_ERR_MEMORY;
+    memset(z->touched + z->cap, 0, (size_t)(a->n - z->cap));
     z->cap = a->n;
   }
+  if (gen != z->gen && !z->restored) /* particles added or removed: the marks are stale */
+    memset(z->touched, 0, (size_t)a->n);
+  z->gen = gen;
+  z->restored = 0;
   double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
   int have_tool = s->tool >= 0 && s->surfs[s->tool].nnodes > 0;
   if (have_tool) { /* the box the tool sweeps over the coming outer step */
@@ -71,9 +83,15 @@ int dem_sleep_update(DemState *s, const DemArrays *a, double horizon) {
   const double vs2 = z->speed * z->speed;
   for (int64_t i = 0; i < a->n; i++) {
     const double *v = a->v + 3 * i, *w = a->w + 3 * i;
-    int still = dem_dot(v, v) < vs2 && dem_dot(w, w) * a->r[i] * a->r[i] < vs2;
+    /* at rest: slow, and its force would not make it fast within the outer step (a sphere
+     * at the top of a bounce is slow but not at rest) */
+    const double *f = a->f + 3 * i;
+    const double gain = sqrt(dem_dot(f, f)) * horizon / a->m[i];
+    int still = dem_dot(v, v) < vs2 && dem_dot(w, w) * a->r[i] * a->r[i] < vs2 &&
+                gain < z->speed;
     int far = !have_tool || box_distance(lo, hi, a->x + 3 * i) > z->distance;
-    z->flag[i] = (uint8_t)(still && far);
+    z->flag[i] = (uint8_t)(still && far && !z->touched[i]);
+    z->touched[i] = 0;
   }
   /* something moving touches it: it stays awake */
   const DemPairs *P = &s->pairs;
@@ -115,5 +133,63 @@ void dem_sleep_hold(const DemState *s, const DemArrays *a) {
 void dem_sleep_free(DemSleep *z) {
   free(z->flag);
   free(z->list);
+  free(z->touched);
   memset(z, 0, sizeof *z);
+}
+
+int dem_sleep_checkpoint(const DemSleep *z, int64_t n, WearBlob *out) {
+  int64_t count = 0;
+  for (int64_t i = 0; z->touched && i < n && i < z->cap; i++)
+    count += z->touched[i] != 0;
+  if (!count)
+    return WEAR_OK;
+  int rc = wear_blob_append(out, &count, sizeof count);
+  for (int64_t i = 0; !rc && i < n && i < z->cap; i++)
+    if (z->touched[i])
+      rc = wear_blob_append(out, &i, sizeof i);
+  return rc;
+}
+
+int dem_sleep_restore(DemSleep *z, const void *data, size_t size) {
+  if (size == 0)
+    return WEAR_OK;
+  int64_t count;
+  if (size < sizeof count)
+    return WEAR_ERR_FORMAT;
+  memcpy(&count, data, sizeof count);
+  if (count < 0 || size != sizeof count + (size_t)count * sizeof(int64_t))
+    return WEAR_ERR_FORMAT;
+  const int64_t *idx = (const int64_t *)((const char *)data + sizeof count);
+  int64_t top = 0;
+  for (int64_t k = 0; k < count; k++) {
+    int64_t i;
+    memcpy(&i, idx + k, sizeof i);
+    if (i < 0)
+      return WEAR_ERR_FORMAT;
+    top = i + 1 > top ? i + 1 : top;
+  }
+  if (top > z->cap) {
+    uint8_t *t = realloc(z->touched, (size_t)top);
+    if (!t)
+      return WEAR_ERR_MEMORY;
+    memset(t + z->cap, 0, (size_t)(top - z->cap));
+    z->touched = t;
+    /* flag and list grow with touched at the next update */
+    uint8_t *f = realloc(z->flag, (size_t)top);
+    int32_t *l = realloc(z->list, (size_t)top * sizeof *l);
+    if (f)
+      z->flag = f;
+    if (l)
+      z->list = l;
+    if (!f || !l)
+      return WEAR_ERR_MEMORY;
+    z->cap = top;
+  }
+  for (int64_t k = 0; k < count; k++) {
+    int64_t i;
+    memcpy(&i, idx + k, sizeof i);
+    z->touched[i] = 1;
+  }
+  z->restored = 1;
+  return WEAR_OK;
 }

@@ -9,6 +9,7 @@ dem_tests = {
   'tool': 'test_dem_tool.c',
   'hard': 'test_dem_hard.c',
   'bin_contact_force': 'test_dem_bin_contact_force.c',
+  'window_sleep': 'test_dem_window_sleep.c',
 }
 foreach name, src : dem_tests
   if not fs.exists(src)
