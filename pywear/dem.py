@@ -452,8 +452,9 @@ class ToolPass:
     are outer steps; the error is the standard deviation of the row means / sqrt(rows), rows
     being as long as the force's correlation time or longer, stated in the docs),
     particle_steps (sum over outer steps of particles x substeps), awake_steps (the same for
-    the particles awake, the ones the force loop works on), inserted, removed and
-    dropped counts, and wall time (s)."""
+    the particles awake, the ones the force loop works on), inserted, removed and dropped
+    (overlapping the soil already there) counts, seam_dropped (left out where the source
+    wraps), final_particles, and wall time (s)."""
 
     def __init__(self, **kw):
         self.__dict__.update(kw)
@@ -473,10 +474,13 @@ def tool_pass(source, tool, speed, depth, travel, zones=None, window=None, durat
 
     start: the leading edge's x at t = 0 (default: two radii before the soil, which starts at
     x = 0).  window = None: the full bin, soil laid out over [0, start + travel + 2 depth +
-    2 diameters] with end walls at both ends.  window = (behind, ahead) in m: only soil in [x_tool - behind, x_tool + ahead]
-    is simulated; each outer step removes the particles behind and inserts the next slab of
-    settled soil ahead (``SoilSource.take``), so the particle count stays bounded for any
-    travel.  Both lay out the same slabs, so the soil the tool meets is the same.
+    2 diameters] with end walls at both ends.  window = (behind, ahead) in m: only soil in
+    [x_tool - behind, x_tool + ahead] is simulated; each outer step removes the particles
+    behind and inserts the next slab of settled soil ahead (``SoilSource.take``), so the
+    particle count stays bounded for any travel.  Both lay out the same slabs, so the soil the
+    tool meets is the same.  The window needs sleeping (default sleep_distance = ahead / 2;
+    the study is in docs/dem.md): the front sleeps, so each new slab continues a still
+    packing.  Keyword arguments go to the dem effect (sleep_distance, rolling, ...).
     zones: a Zones (default: thirds of the travel), on the tool's leading-edge x.
     Returns a ToolPass."""
     import time as _time
@@ -506,6 +510,13 @@ def tool_pass(source, tool, speed, depth, travel, zones=None, window=None, durat
         # the wall at the start of the soil stays (behind the tool, it holds the first slab as
         # the full bin's does); there is none at the front
         walls = box_walls(lx, ly, ends=False) + "; 0, 0, 0, 1, 0, 0"
+        # the front must sleep, or its free face slumps in the outer step before the next slab
+        # comes and the slab's spheres that would overlap it are left out
+        dem_params.setdefault("sleep_distance", 0.5 * ahead)
+        if not 0 < dem_params["sleep_distance"] < ahead:
+            raise RangeError(f"{where}: sleep_distance = {dem_params['sleep_distance']!r} m with "
+                             f"window = {window!r} m: must be in (0, ahead) so that the front "
+                             f"of the window sleeps")
     scene = Scene()
     scene.add_effect("dem", "dem", materials=src.soil, wall_material=wall_material, walls=walls,
                      duration=duration, time_step_fraction=time_step_fraction,
@@ -572,7 +583,8 @@ def tool_pass(source, tool, speed, depth, travel, zones=None, window=None, durat
                       contacts_series=cont, particles_series=np.asarray(row["particles"]),
                       zone=zone, draft=d, draft_err=de, vertical=vz, vertical_err=vze,
                       contacts=c, contacts_err=ce, particle_steps=pstep, awake_steps=awake,
-                      max_particles=maxp,
+                      max_particles=maxp, final_particles=len(scene.particles),
+                      seam_dropped=src.dropped,
                       inserted=inserted, removed=removed, dropped=dropped, wall_time=wall,
                       window=window, speed=speed, depth=depth, travel=travel,
                       test_rows=int(np.sum(test)))

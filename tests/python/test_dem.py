@@ -109,3 +109,47 @@ def test_soil_bin_refuses_bad_sizes():
         dem.soil_bin((0.02, 0.02, -0.01))
     with pytest.raises(pywear.RangeError, match="insert_fraction"):
         dem.soil_bin((0.02, 0.02, 0.01), insert_fraction=0.5)
+
+
+# ---- tool pass: zones, moving window -------------------------------------------------------
+def test_zones_split_the_travel():
+    z = dem.Zones(0.1, 0.3)
+    assert list(z.of([0.0, 0.099, 0.1, 0.299, 0.3, 5.0])) == [0, 0, 1, 1, 2, 2]
+    t = dem.Zones.thirds(0.9)
+    assert (t.stable_end, t.test_end) == pytest.approx((0.3, 0.6), rel=1e-15)
+    with pytest.raises(pywear.RangeError, match="stable_end"):
+        dem.Zones(0.3, 0.1)
+
+
+def test_plate_is_a_flat_rectangle_at_the_rake_angle():
+    nodes, tris = dem.plate(0.01, 0.02, 30, nw=2, nl=3)
+    assert tris.shape == (12, 3) and nodes.shape == (12, 3)
+    e1 = nodes[tris[:, 1]] - nodes[tris[:, 0]]
+    e2 = nodes[tris[:, 2]] - nodes[tris[:, 0]]
+    area = 0.5 * np.linalg.norm(np.cross(e1, e2), axis=1)
+    assert area.sum() == pytest.approx(0.01 * 0.02, rel=1e-12)  # width x length, exactly
+    top = nodes[:, 2].max()
+    assert top == pytest.approx(0.02 * math.sin(math.radians(30)), rel=1e-12)
+
+
+@needs_dem
+def test_moving_window_keeps_the_particle_count_bounded_and_accounts_for_every_particle(
+        small_bin):
+    src = dem.SoilSource(small_bin.path)
+    r = dem.tool_pass(src, dem.plate(0.008, 0.02, 45), speed=1.5, depth=0.008, travel=0.09,
+                      window=(0.025, 0.03))
+    n = r.particles_series
+    half = len(n) // 2
+    # the window moves with the tool: what it holds does not grow with travel (10 %: one slab
+    # more or less, slabs differ in count by the packing's fluctuation)
+    assert n[half:].max() <= 1.1 * n[:half].max()
+    assert r.max_particles < 0.75 * r.inserted  # far fewer than the soil laid out
+    # every particle is accounted for: inserted = present + removed behind + dropped at seams
+    assert r.final_particles == r.inserted - r.removed - r.dropped
+    assert r.removed > 0
+    # dropped: where the small source (13 mm of interior) wraps, and the first front's slump
+    # in the first outer step (it was cut from a bed, so not at rest): 2.7 % measured; a front
+    # left awake slumps at every step and loses ~13 % (measured), so 5 % tells them apart
+    assert r.dropped <= 0.05 * r.inserted
+    assert r.test_rows >= 3 and np.all(np.isfinite(r.draft_series))
+    assert r.draft > 0  # the soil resists the plate
