@@ -7,6 +7,8 @@
 * Tool pass: ``tool_pass`` drives a tool surface (e.g. ``plate``) through soil laid out from a
   saved bin (``SoilSource``), in a full bin or a moving window that inserts settled soil ahead
   of the tool and removes it behind; statistics over the test zone of ``Zones``.
+* Static angle test (seed 001 §2.2.1): ``static_angle`` fills a pipe, lifts it, and measures
+  the pile with ``pile_angle`` from six views 30 degrees apart.
 
 SI units throughout.  Everything runs through the public scene API (particles, effects,
 series, save); nothing reaches into the plugin.
@@ -20,7 +22,8 @@ from .errors import ArgumentError, RangeError
 
 __all__ = ["rayleigh_timestep", "soil_particle", "insert_spheres", "solid_fraction",
            "bed_height", "SoilBin", "soil_bin", "box_walls", "settle", "SoilSource", "plate",
-           "Zones", "ToolPass", "tool_pass"]
+           "Zones", "ToolPass", "tool_pass", "pipe", "pile_angle", "StaticAngle",
+           "static_angle"]
 
 
 def rayleigh_timestep(radius, density, shear_modulus, poisson):
@@ -75,7 +78,7 @@ def soil_particle(soil="seed001_soil"):
 
 # ---- insertion ---------------------------------------------------------------------------
 def insert_spheres(lo, hi, count, radius, size_factor=(0.95, 1.05), seed=1, gap=0.0,
-                   max_tries=200):
+                   max_tries=200, inside=None):
     """Random sequential insertion of ``count`` spheres in the box [lo, hi] (m), none
     overlapping another or a face of the box.
 
@@ -83,7 +86,8 @@ def insert_spheres(lo, hi, count, radius, size_factor=(0.95, 1.05), seed=1, gap=
     (m) is kept free between surfaces.  Deterministic for a seed (numpy's PCG64).  Random
     sequential addition jams near a solid fraction of 0.38 for equal spheres: ask for at
     most ~0.3 or the insertion fails with RangeError after ``max_tries`` misses per sphere.
-    Returns (positions (count, 3), radii (count,))."""
+    inside: optional callable(p, r) -> bool further restricting where a sphere of radius r
+    may sit (e.g. within a pipe).  Returns (positions (count, 3), radii (count,))."""
     where = "insert_spheres"
     lo, hi = _box(where, lo, hi)
     radius = _positive(where, "radius", radius, "m")
@@ -108,6 +112,8 @@ def insert_spheres(lo, hi, count, radius, size_factor=(0.95, 1.05), seed=1, gap=
         r = radii[i]
         for _ in range(max_tries):
             p = lo + r + rng.random(3) * (hi - lo - 2 * r)
+            if inside is not None and not inside(p, r):
+                continue
             c = np.minimum(((p - lo) / h).astype(int), ncell - 1)
             ok = True
             for dx in (-1, 0, 1):
@@ -590,3 +596,148 @@ def tool_pass(source, tool, speed, depth, travel, zones=None, window=None, durat
                       test_rows=int(np.sum(test)))
     scene.close()
     return result
+
+
+# ---- static angle test (seed 001 §2.2.1) ---------------------------------------------------
+def pipe(diameter, height, segments=48):
+    """An open pipe standing on z = 0: a prism of ``segments`` sides whose inscribed circle
+    has the given inner diameter (m), ``height`` m tall, axis on x = y = 0.  (nodes, tris)."""
+    _positive("pipe", "diameter", diameter, "m")
+    _positive("pipe", "height", height, "m")
+    if not (isinstance(segments, int) and segments >= 6):
+        raise RangeError(f"pipe: segments = {segments!r}: must be an integer >= 6")
+    rv = 0.5 * diameter / math.cos(math.pi / segments)  # vertex radius: faces at D/2
+    a = 2 * math.pi * np.arange(segments) / segments
+    ring = np.column_stack([rv * np.cos(a), rv * np.sin(a)])
+    nodes = np.vstack([np.column_stack([ring, np.zeros(segments)]),
+                       np.column_stack([ring, np.full(segments, float(height))])])
+    tris = []
+    for k in range(segments):
+        k1 = (k + 1) % segments
+        tris += [(k, k1, segments + k1), (k, segments + k1, segments + k)]
+    return nodes, np.array(tris, dtype=np.int64)
+
+
+def pile_angle(positions, radii, views=6, centre=None, band=(0.2, 0.8), bins=None):
+    """Angle of repose of a pile (degrees) as seed 001 measures it: the pile is seen from
+    ``views`` directions 180/views degrees apart (six at 30 degrees); in each view the
+    silhouette's top edge (the highest sphere top in each horizontal bin) is taken on both
+    sides of the centre, and a straight line is fitted (least squares) to its part between
+    band[0] and band[1] of the pile's height (the toe and the rounded top left out).  Returns
+    (mean, standard deviation, per-view angles = mean of the two sides, per-side angles)."""
+    x = np.asarray(positions, dtype=float).reshape(-1, 3)
+    r = np.asarray(radii, dtype=float).reshape(-1)
+    if len(r) < 10:
+        raise RangeError(f"pile_angle: {len(r)} spheres: need at least 10")
+    if not (0 <= band[0] < band[1] <= 1):
+        raise RangeError(f"pile_angle: band = {band!r}: need 0 <= low < high <= 1")
+    c = np.median(x[:, :2], axis=0) if centre is None else np.asarray(centre, dtype=float)
+    top = x[:, 2] + r
+    zmax = float(top.max())
+    width = 2 * float(np.median(r)) if bins is None else float(bins)
+    per_view, sides = [], []
+    for k in range(views):
+        phi = math.pi * k / views
+        u = (x[:, 0] - c[0]) * math.cos(phi) + (x[:, 1] - c[1]) * math.sin(phi)
+        pair = []
+        for sign in (-1, 1):
+            sel = sign * u > 0
+            ub = np.floor(sign * u[sel] / width).astype(int)
+            if ub.size == 0:
+                pair.append(float("nan"))
+                continue
+            edge = np.full(ub.max() + 1, -np.inf)
+            np.maximum.at(edge, ub, top[sel])
+            uc = (np.arange(edge.size) + 0.5) * width
+            ok = np.isfinite(edge) & (edge >= band[0] * zmax) & (edge <= band[1] * zmax)
+            if np.sum(ok) < 3:
+                pair.append(float("nan"))
+                continue
+            slope = np.polyfit(uc[ok], edge[ok], 1)[0]
+            pair.append(math.degrees(math.atan(-slope)))
+        sides.append(pair)
+        per_view.append(float(np.nanmean(pair)))
+    a = np.array(per_view)
+    return float(np.nanmean(a)), float(np.nanstd(a, ddof=1)), a, np.array(sides)
+
+
+class StaticAngle:
+    """Result of ``static_angle``: angle (degrees, mean over the views), std (degrees, over
+    the views), views (per view), sides (per view and side), count (spheres in the pile),
+    fill_count (in the pipe before the lift), times (s, simulated: settle, lift, rest), and
+    the final positions and radii."""
+
+    def __init__(self, **kw):
+        self.__dict__.update(kw)
+
+    def __repr__(self):
+        return (f"<StaticAngle {self.angle:.2f} +- {self.std:.2f} deg over {len(self.views)} "
+                f"views, {self.count} spheres>")
+
+
+def static_angle(diameter=0.046, height=0.105, lift_speed=0.01, soil="seed001_soil", seed=1,
+                 insert_fraction=0.2, packing_guess=0.58, ke_per_particle=1e-10,
+                 duration=0.01, rest_time=2.0, time_step_fraction=0.15,
+                 wall_material="65Mn", segments=48, **dem_params):
+    """Seed 001's static angle test: a pipe of inner ``diameter`` and ``height`` (m; seed:
+    46 mm x 105 mm) standing on a plate is filled with the soil (inserted loose in a taller
+    feeder column, settled, struck off at ``height``), then lifted at ``lift_speed`` (m/s;
+    seed: 10 mm/s) until its bottom is above the fill, and the pile left to come to rest
+    (kinetic energy per particle below ``ke_per_particle`` J, at most rest_time s).  The
+    angle is measured with ``pile_angle`` (six views).  Returns a StaticAngle."""
+    from .scene import Scene
+    where = "static_angle"
+    diameter = _positive(where, "diameter", diameter, "m")
+    height = _positive(where, "height", height, "m")
+    lift_speed = _positive(where, "lift_speed", lift_speed, "m/s")
+    r0, sf, rho, _ = soil_particle(soil)
+    fmin, fmax = sf
+    if diameter < 4 * 2 * r0 * fmax:
+        raise RangeError(f"{where}: diameter = {diameter:g} m: at least 4 particle diameters "
+                         f"({8 * r0 * fmax:g} m) are needed for a pile")
+    mean_r3 = r0 ** 3 * (fmax ** 4 - fmin ** 4) / (4 * (fmax - fmin)) if fmax > fmin \
+        else (r0 * fmin) ** 3
+    vmean = 4 / 3 * math.pi * mean_r3
+    R = 0.5 * diameter
+    count = int(math.ceil(math.pi * R * R * height * packing_guess / vmean))
+    reach = (R - r0 * fmax) ** 2 * math.pi  # area the centres can reach
+    column = count * vmean / (insert_fraction * reach) + 2 * r0 * fmax
+    pos, rad = insert_spheres((-R, -R, 0), (R, R, column), count, r0, sf, seed,
+                              max_tries=2000,  # the box's corners outside the pipe miss too
+                              inside=lambda p, r: p[0] * p[0] + p[1] * p[1] < (R - r) ** 2)
+    far = 10 * diameter
+    domain = f"{-far}, {-far}, -0.01, {far}, {far}, {column + 0.1}"
+    # 1. fill: feeder pipe as tall as the loose column, settle, strike off at the height
+    fill = Scene()
+    fill.add_effect("dem", "dem", materials=soil, wall_material=wall_material,
+                    walls="0, 0, 0, 0, 0, 1", duration=duration, domain=domain,
+                    time_step_fraction=time_step_fraction, **dem_params)
+    fill.add_surface("pipe", *pipe(diameter, column + 2 * r0, segments))
+    fill.particles.add(pos, rad, 0, rho)
+    fill.setup()
+    t_settle, _, _ = settle(fill, ke_per_particle, rest_time)
+    x = np.array(fill.particles.array("position"))
+    r = np.array(fill.particles.array("radius"))
+    fill.close()
+    keep = x[:, 2] + r <= height
+    x, r = x[keep], r[keep]
+    # 2. lift: a new scene (its clock starts at 0, where the pipe is made)
+    lift = Scene()
+    lift.add_effect("dem", "dem", materials=soil, wall_material=wall_material,
+                    walls="0, 0, 0, 0, 0, 1", duration=duration, domain=domain,
+                    time_step_fraction=time_step_fraction, **dem_params)
+    surf = lift.add_surface("pipe", *pipe(diameter, height, segments))
+    surf.set_motion((0, 0, lift_speed))
+    lift.particles.add(x, r, 0, rho)
+    lift.setup()
+    t_lift = (height + 2 * r0) / lift_speed
+    lift.run(int(math.ceil(t_lift / duration)))
+    t_rest, _, _ = settle(lift, ke_per_particle, rest_time)
+    xf = np.array(lift.particles.array("position"))
+    rf = np.array(lift.particles.array("radius"))
+    lift.close()
+    mean, std, views, sides = pile_angle(xf, rf, centre=(0.0, 0.0))
+    return StaticAngle(angle=mean, std=std, views=views, sides=sides, count=len(rf),
+                       fill_count=int(np.sum(keep)), times=(t_settle, t_lift, t_rest),
+                       positions=xf, radii=rf, diameter=diameter, height=height,
+                       lift_speed=lift_speed)

@@ -56,8 +56,8 @@ static const WearParamSpec params[] = {
   {"series", WEAR_PARAM_STRING, "", 0, "dem", 0, 0, 0, 0, NULL,
    "time series: draft force, contacts on the tool, kinetic energy, ... per outer step"},
   {"sleep_distance", WEAR_PARAM_REAL, "m", 0, NULL, 0, 1e3, 0, 0, NULL,
-   "particles farther than this from the tool's bounding box that came to rest sleep (frozen, "
-   "their contacts not evaluated) for the next outer step; 0: no sleeping"},
+   "particles farther than this from the box the tool sweeps in the outer step that came to "
+   "rest sleep (frozen, their contacts not evaluated) for that outer step; 0: no sleeping"},
   {"sleep_speed", WEAR_PARAM_REAL, "m/s", 5e-3, NULL, 0, 100, 1, 0, NULL,
    "a particle has come to rest when its speed and its spin times its radius are below this; "
    "a sleeper touched by a particle faster than this wakes"},

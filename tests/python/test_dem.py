@@ -153,3 +153,51 @@ def test_moving_window_keeps_the_particle_count_bounded_and_accounts_for_every_p
     assert r.dropped <= 0.05 * r.inserted
     assert r.test_rows >= 3 and np.all(np.isfinite(r.draft_series))
     assert r.draft > 0  # the soil resists the plate
+
+
+# ---- static angle test ---------------------------------------------------------------------
+def _cone(alpha_deg, radius, n=4000, seed=3):
+    # small spheres on the surface of a cone of base radius `radius` and slope alpha (uniform
+    # per area): its silhouette from any side is a triangle with that slope
+    rng = np.random.default_rng(seed)
+    h = radius * math.tan(math.radians(alpha_deg))
+    rho = radius * np.sqrt(rng.random(n))
+    th = 2 * math.pi * rng.random(n)
+    p = np.column_stack([rho * np.cos(th), rho * np.sin(th), h * (1 - rho / radius)])
+    return p, np.full(n, 1e-5)
+
+
+@pytest.mark.parametrize("alpha", [25.0, 35.69, 45.0])
+def test_pile_angle_of_a_cone_is_its_slope(alpha):
+    x, r = _cone(alpha, 0.04)
+    mean, std, views, sides = dem.pile_angle(x, r, centre=(0, 0), bins=1e-3)
+    assert views.shape == (6,) and sides.shape == (6, 2)
+    # the highest of 4000 surface points in each 1 mm bin lies a little inside the true
+    # silhouette (no point exactly on it): -0.1 deg measured, so 0.3 deg
+    assert mean == pytest.approx(alpha, abs=0.3)
+    assert std < 0.3
+
+
+def test_pipe_faces_sit_at_the_inner_radius():
+    nodes, tris = dem.pipe(0.046, 0.105, segments=24)
+    mid = nodes[tris].mean(axis=1)  # face centroids: inner radius D/2 at every face
+    # a face's centroid is at the apothem only on the face's midline: the two triangles of a
+    # face average their 3 nodes, off the midline by 1/6 of a side: within 2 % of R
+    rr = np.hypot(mid[:, 0], mid[:, 1])
+    assert np.all(np.abs(rr - 0.023) < 0.02 * 0.023)
+    assert nodes[:, 2].max() == 0.105 and nodes[:, 2].min() == 0.0
+
+
+@needs_dem
+def test_static_angle_reduced():
+    # Reduced seed-001 static angle test: a 20 mm x 30 mm pipe (seed: 46 x 105 mm) lifted at
+    # 0.1 m/s (seed: 0.01 m/s), ~300 spheres, ~7 s of CPU.  The seed measured 35.69 deg (std
+    # 1.16 over six views).  Our reduced pile gave 36.9 deg with a view-to-view std of 3.7
+    # deg (7 diameters across, so each silhouette edge is a few spheres); a band of +-7 deg
+    # around the seed's value is two such view stds.  It fails for the wrong physics: without
+    # rolling friction or with mu = 0 the soil spreads far flatter.
+    a = dem.static_angle(diameter=0.02, height=0.03, lift_speed=0.1, seed=1)
+    assert a.count == a.fill_count  # nothing left the domain
+    assert 0.8 * a.count < a.fill_count + 1
+    assert a.angle == pytest.approx(35.69, abs=7.0)
+    assert np.all(np.isfinite(a.views))

@@ -1,0 +1,51 @@
+#!/usr/bin/env python3
+"""Seed 001's static angle test (§2.2.1, Table 1): a 46 mm x 105 mm pipe filled with the
+seed-001 soil and lifted at 10 mm/s; the pile's angle measured from six views 30 degrees apart
+(pywear.dem.static_angle / pile_angle).  The seed measured 35.69 deg (std 1.16 over the
+views) and EDEM gave 35.55 deg (std 1.09).
+
+usage (from a build tree's environment, see docs/dem.md):
+    PYTHONPATH=build WEAR_DATA_PATH=data WEAR_PLUGIN_PATH=build/plugins/dem \
+        python bench/dem_static_angle.py [--lift-speed 0.01] [--diameter 0.046] \
+        [--height 0.105] [--seed 1]
+The full test is ~2e10 particle-steps (an hour or more on one core); --lift-speed 0.1 lifts
+ten times faster (~2e9).  Appends a row to docs/dem_static_angle.csv.
+"""
+import argparse
+import csv
+import os
+import time
+
+from pywear import dem
+
+SEED_EXPERIMENT, SEED_EDEM = 35.69, 35.55  # deg, seed 001 Table 1
+
+if __name__ == "__main__":
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--lift-speed", type=float, default=0.01)
+    ap.add_argument("--diameter", type=float, default=0.046)
+    ap.add_argument("--height", type=float, default=0.105)
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--rolling", default="standard")
+    a = ap.parse_args()
+    t = time.perf_counter()
+    r = dem.static_angle(diameter=a.diameter, height=a.height, lift_speed=a.lift_speed,
+                         seed=a.seed, rolling=a.rolling)
+    wall = time.perf_counter() - t
+    print(r)
+    print("views (deg, 0..150 by 30):", " ".join(f"{v:.2f}" for v in r.views))
+    print(f"seed 001: experiment {SEED_EXPERIMENT} deg, EDEM {SEED_EDEM} deg; ours "
+          f"{r.angle:.2f} deg ({r.angle - SEED_EXPERIMENT:+.2f}); {r.count} spheres, simulated "
+          f"settle/lift/rest {r.times[0]:.2f}/{r.times[1]:.2f}/{r.times[2]:.2f} s, wall {wall:.0f} s")
+    out = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "docs",
+                       "dem_static_angle.csv")
+    new = not os.path.exists(out)
+    with open(out, "a", newline="") as f:
+        w = csv.writer(f)
+        if new:
+            w.writerow(["diameter_m", "height_m", "lift_speed_m_s", "seed", "rolling",
+                        "spheres", "angle_deg", "std_deg"] + [f"view{30 * k}_deg"
+                                                              for k in range(6)] + ["wall_s"])
+        w.writerow([a.diameter, a.height, a.lift_speed, a.seed, a.rolling, r.count,
+                    f"{r.angle:.3f}", f"{r.std:.3f}"] + [f"{v:.3f}" for v in r.views] +
+                   [f"{wall:.0f}"])

@@ -1,0 +1,78 @@
+#!/usr/bin/env python3
+"""What the moving window and sleeping save, and what they cost in draft accuracy.
+
+One settled seed-001 bin (pywear.dem.soil_bin) is the soil source; a 45-degree plate passes
+through it at 1.5 m/s (seed 001's speed) in a full bin and with each option.  For each run:
+the draft and the contact count averaged over the test zone (the middle third of the travel)
+with their standard errors, particle-steps (all and awake), the largest particle count and the
+wall time.  Then the window at 1, 2 and 3 m/s (seed 001's other speeds).  Writes
+docs/dem_window.csv and docs/dem_window.svg.
+
+usage (from a build tree's environment, see docs/dem.md):
+    PYTHONPATH=build WEAR_DATA_PATH=data WEAR_PLUGIN_PATH=build/plugins/dem \
+        python bench/dem_window.py [--quick]
+"""
+import csv
+import os
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import dem_svg  # noqa: E402
+from pywear import dem  # noqa: E402
+
+QUICK = "--quick" in sys.argv
+HERE = os.path.dirname(os.path.abspath(__file__))
+DOCS = os.path.join(HERE, "..", "docs")
+BIN = (0.06, 0.04, 0.025) if not QUICK else (0.04, 0.03, 0.02)
+DEPTH = 0.012 if not QUICK else 0.008
+TRAVEL = 0.12 if not QUICK else 0.06
+TOOL = dem.plate(0.016 if not QUICK else 0.01, 0.03, 45)
+DURATION = 2.5e-3
+
+
+def run(label, speed=1.5, window=None, **kw):
+    src = dem.SoilSource(SRC)
+    t = time.perf_counter()
+    r = dem.tool_pass(src, TOOL, speed, DEPTH, TRAVEL, window=window, duration=DURATION, **kw)
+    wall = time.perf_counter() - t
+    row = dict(label=label, speed=speed, window="" if window is None else
+               f"{window[0]:g}/{window[1]:g}", sleep_distance=kw.get("sleep_distance",
+                                                                       0.5 * window[1] if window else 0),
+               draft_N=r.draft, draft_err_N=r.draft_err, contacts=r.contacts,
+               contacts_err=r.contacts_err, test_rows=r.test_rows,
+               particle_steps=r.particle_steps, awake_steps=r.awake_steps,
+               max_particles=r.max_particles, inserted=r.inserted, dropped=r.dropped,
+               wall_s=wall)
+    print(", ".join(f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}"
+                    for k, v in row.items()), flush=True)
+    return row
+
+
+if __name__ == "__main__":
+    SRC = os.path.join(os.environ.get("TMPDIR", "/tmp"), "dem_window_source.h5")
+    t = time.perf_counter()
+    b = dem.soil_bin(BIN, seed=11, path=SRC)
+    print(f"source bin {b} in {time.perf_counter() - t:.1f} s wall", flush=True)
+    rows = [run("full bin")]
+    for f in (1, 2, 3):
+        rows.append(run(f"full bin, sleep {f} x depth", sleep_distance=f * DEPTH))
+    win = (0.04, 0.06) if not QUICK else (0.025, 0.04)
+    rows.append(run("window", window=win, sleep_distance=2 * DEPTH))
+    for v in (1.0, 2.0, 3.0):
+        rows.append(run(f"window {v:g} m/s", speed=v, window=win, sleep_distance=2 * DEPTH))
+    name = "dem_window_quick" if QUICK else "dem_window"
+    with open(os.path.join(DOCS, name + ".csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    at15 = [r for r in rows if r["speed"] == 1.5]
+    dem_svg.write(os.path.join(DOCS, name + ".svg"), [
+        dict(series=[("test-zone draft, 1.5 m/s", [(r["awake_steps"] / 1e6, r["draft_N"],
+                                                    r["draft_err_N"]) for r in at15])],
+             title="draft vs work (full bin, sleeping, window)",
+             xlabel="awake particle-steps (millions)", ylabel="draft (N)"),
+        dict(series=[("window + sleeping", [(r["speed"], r["draft_N"], r["draft_err_N"])
+                                            for r in rows if r["label"].startswith("window")])],
+             title="draft vs speed", xlabel="speed (m/s)", ylabel="draft (N)")])
+    print("wrote", os.path.join(DOCS, name + ".csv"))
