@@ -67,9 +67,10 @@ def _box(where, lo, hi):
 
 def soil_particle(soil="seed001_soil"):
     """(radius m, size factor (min, max), particle density kg/m^3, bulk density kg/m^3 or None)
-    of a soil material from the data directories (materials/soil/<soil>.toml)."""
+    of a soil material: a pywear Material, or a name in the data directories
+    (materials/soil/<soil>.toml)."""
     from . import materials
-    m = materials.load("soil", soil)
+    m = soil if isinstance(soil, materials.Material) else materials.load("soil", soil)
     bulk = m.real("bulk_density") if "bulk_density" in m else None
     return (m.real("particle.radius"),
             (m.real("particle.size_factor_min"), m.real("particle.size_factor_max")),
@@ -220,7 +221,11 @@ class SoilBin:
 
 def _soil_scene(soil, wall_material, walls, duration, time_step_fraction, **params):
     from .scene import Scene
+    from .materials import Material
     scene = Scene()
+    if isinstance(soil, Material):  # a material made in code: the scene carries it
+        scene.add_material(soil)
+        soil = soil.name
     scene.add_effect("dem", "dem", materials=soil, wall_material=wall_material, walls=walls,
                      duration=duration, time_step_fraction=time_step_fraction, **params)
     return scene
@@ -259,7 +264,8 @@ def soil_bin(size, soil="seed001_soil", seed=1, path=None, particle_density=None
     height that takes, and settle in a box with floor, sides and ends (``box_walls``) until
     the kinetic energy per particle is below ``ke_per_particle`` (J).  radius, size_factor
     and particle_density default to the soil material's (seed 001: 1.5 mm, 0.95-1.05,
-    2550 kg/m^3); further keyword arguments go to the dem effect (e.g. rolling).
+    2550 kg/m^3); further keyword arguments go to the dem effect (e.g. rolling).  soil: a
+    material name in the data directories or a pywear Material (e.g. with another friction).
 
     path: where to save the settled scene (scene.save: HDF5 with the particles); reuse it with
     Scene.load(path).  Returns a SoilBin with the measurements."""
@@ -310,9 +316,11 @@ def soil_bin(size, soil="seed001_soil", seed=1, path=None, particle_density=None
                      inserted_mass=inserted, bed_height=h, bulk_density=mass / (lx * ly * h),
                      core_solid_fraction=phi, core_bulk_density=phi * rho,
                      particle_density=rho, settle_time=t, kinetic_energy_per_particle=ke,
-                     settled=ok, size=(lx, ly, depth), seed=seed, soil=soil)
+                     settled=ok, size=(lx, ly, depth), seed=seed,
+                     soil=getattr(soil, "name", soil))
     if path is not None:
-        scene.text = (f"# soil bin made by pywear.dem.soil_bin\n[soil_bin]\nsoil = \"{soil}\"\n"
+        scene.text = (f"# soil bin made by pywear.dem.soil_bin\n[soil_bin]\n"
+                      f"soil = \"{getattr(soil, 'name', soil)}\"\n"
                       f"size = [{lx:.17g}, {ly:.17g}, {depth:.17g}]\nseed = {int(seed)}\n"
                       f"bed_height = {h:.17g}\nparticle_density = {rho:.17g}\n")
         scene.save(str(path))
@@ -650,6 +658,12 @@ def pile_angle(positions, radii, views=6, centre=None, band=(0.2, 0.8), bins=Non
             np.maximum.at(edge, ub, top[sel])
             uc = (np.arange(edge.size) + 0.5) * width
             ok = np.isfinite(edge) & (edge >= band[0] * zmax) & (edge <= band[1] * zmax)
+            if np.any(ok):  # the outline ends at the pile's foot: bins past a gap are strays
+                gap = np.flatnonzero(~np.isfinite(edge))
+                first_ok = np.flatnonzero(ok)[0]
+                after = gap[gap > first_ok]
+                if after.size:
+                    ok[after[0]:] = False
             if np.sum(ok) < 3:
                 pair.append(float("nan"))
                 continue
@@ -658,6 +672,10 @@ def pile_angle(positions, radii, views=6, centre=None, band=(0.2, 0.8), bins=Non
         sides.append(pair)
         per_view.append(float(np.nanmean(pair)))
     a = np.array(per_view)
+    if np.sum(np.isfinite(a)) < 2:
+        raise RangeError(f"pile_angle: no pile to measure: {np.sum(np.isfinite(a))} of {views} "
+                         f"views have 3 or more silhouette bins between {band[0]:g} and "
+                         f"{band[1]:g} of the height {zmax:g} m (did the spheres roll away?)")
     return float(np.nanmean(a)), float(np.nanstd(a, ddof=1)), a, np.array(sides)
 
 

@@ -178,6 +178,15 @@ def test_pile_angle_of_a_cone_is_its_slope(alpha):
     assert std < 0.3
 
 
+def test_pile_angle_refuses_a_flat_layer():
+    # spheres rolled away into one layer: no slope to measure, an error rather than NaN
+    g = np.arange(-10, 11) * 2e-3
+    xy = np.array(np.meshgrid(g, g)).reshape(2, -1).T
+    x = np.column_stack([xy, np.full(len(xy), 1e-3)])
+    with pytest.raises(pywear.RangeError, match="no pile"):
+        dem.pile_angle(x, np.full(len(x), 1e-3))
+
+
 def test_pipe_faces_sit_at_the_inner_radius():
     nodes, tris = dem.pipe(0.046, 0.105, segments=24)
     mid = nodes[tris].mean(axis=1)  # face centroids: inner radius D/2 at every face
