@@ -11,6 +11,7 @@ docs/dem_window.csv and docs/dem_window.svg.
 usage (from a build tree's environment, see docs/dem.md):
     PYTHONPATH=build WEAR_DATA_PATH=data WEAR_PLUGIN_PATH=build/plugins/dem \
         python bench/dem_window.py [--quick]
+    ... python bench/dem_window.py --seeds 12,13   # full / sleeping / window on other bins
 """
 import csv
 import os
@@ -49,7 +50,29 @@ def run(label, speed=1.5, window=None, **kw):
     return row
 
 
+def repeat(seeds):
+    """Full bin, full bin with sleeping at 2 x depth, window: one source bin per seed; rows
+    appended to docs/dem_window_seeds.csv."""
+    global SRC
+    out = os.path.join(DOCS, "dem_window_seeds.csv")
+    for seed in seeds:
+        SRC = os.path.join(os.environ.get("TMPDIR", "/tmp"), f"dem_window_source{seed}.h5")
+        dem.soil_bin(BIN, seed=seed, path=SRC)
+        rows = [run("full bin"), run("full bin, sleep 2 x depth", sleep_distance=2 * DEPTH),
+                run("window", window=(0.04, 0.06), sleep_distance=2 * DEPTH)]
+        new = not os.path.exists(out)
+        with open(out, "a", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=["seed"] + list(rows[0]))
+            if new:
+                w.writeheader()
+            for r in rows:
+                w.writerow(dict(seed=seed, **r))
+
+
 if __name__ == "__main__":
+    if "--seeds" in sys.argv:  # e.g. --seeds 12,13: the comparison repeated on other bins
+        repeat([int(v) for v in sys.argv[sys.argv.index("--seeds") + 1].split(",")])
+        sys.exit(0)
     SRC = os.path.join(os.environ.get("TMPDIR", "/tmp"), "dem_window_source.h5")
     t = time.perf_counter()
     b = dem.soil_bin(BIN, seed=11, path=SRC)

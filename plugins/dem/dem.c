@@ -418,6 +418,8 @@ static int remove_escaped(WearEffect *e, DemState *s, WearScene *scene) {
   free(flag);
   if (rc)
     return rc;
+  if (s->sleep.touched) /* the sleepers' touch marks are by index: now stale */
+    memset(s->sleep.touched, 0, (size_t)s->sleep.cap);
   s->escaped += out;
   wear_effect_log(e, WEAR_LOG_WARNING, "%lld particles left the domain at t = %.6g s: removed "
                   "(%lld so far)", (long long)out, s->time, (long long)s->escaped);
