@@ -200,13 +200,14 @@ def test_pipe_faces_sit_at_the_inner_radius():
 @needs_dem
 def test_static_angle_reduced():
     # Reduced seed-001 static angle test: a 20 mm x 30 mm pipe (seed: 46 x 105 mm) lifted at
-    # 0.1 m/s (seed: 0.01 m/s), ~300 spheres, ~7 s of CPU.  The seed measured 35.69 deg (std
-    # 1.16 over six views).  Our reduced pile gave 36.9 deg with a view-to-view std of 3.7
-    # deg (7 diameters across, so each silhouette edge is a few spheres); a band of +-7 deg
-    # around the seed's value is two such view stds.  It fails for the wrong physics: without
-    # rolling friction or with mu = 0 the soil spreads far flatter.
-    a = dem.static_angle(diameter=0.02, height=0.03, lift_speed=0.1, seed=1)
+    # 0.1 m/s (seed: 0.01 m/s), ~290 spheres, ~6 s of CPU.  The seed measured 35.69 deg (std
+    # 1.16 over six views).  This pile is 7 diameters across, so each silhouette edge is a few
+    # spheres: the view-to-view std is 3-7 deg, and five runs (seeds 1-3 here, two more with
+    # a looser fill) gave 33.9, 34.5, 40.6, 38.7, 40.8 deg: 37.7 +- 3.1 (std over runs).  The
+    # band of +-7 deg around the seed's value is 2.3 of those stds.  Wrong physics fails it:
+    # without rolling friction the spheres roll away and no pile is left (pile_angle raises).
+    a = dem.static_angle(diameter=0.02, height=0.03, lift_speed=0.1, seed=1,
+                         insert_fraction=0.3)
     assert a.count == a.fill_count  # nothing left the domain
-    assert 0.8 * a.count < a.fill_count + 1
     assert a.angle == pytest.approx(35.69, abs=7.0)
     assert np.all(np.isfinite(a.views))
