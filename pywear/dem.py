@@ -670,7 +670,8 @@ def pile_angle(positions, radii, views=6, centre=None, band=(0.2, 0.8), bins=Non
             slope = np.polyfit(uc[ok], edge[ok], 1)[0]
             pair.append(math.degrees(math.atan(-slope)))
         sides.append(pair)
-        per_view.append(float(np.nanmean(pair)))
+        fin = [q for q in pair if math.isfinite(q)]
+        per_view.append(float(np.mean(fin)) if fin else float("nan"))
     a = np.array(per_view)
     if np.sum(np.isfinite(a)) < 2:
         raise RangeError(f"pile_angle: no pile to measure: {np.sum(np.isfinite(a))} of {views} "
