@@ -479,7 +479,7 @@ class ToolPass:
                 f"particle-steps ({self.awake_steps:.3g} awake), max {self.max_particles} particles>")
 
 
-def tool_pass(source, tool, speed, depth, travel, zones=None, window=None, duration=5e-3,
+def tool_pass(source, tool, speed, depth, travel, zones=None, window=None, duration=1e-3,
               start=None, time_step_fraction=0.15, wall_material="65Mn",
               **dem_params):
     """Drive ``tool`` = (nodes, tris) (tool-local: leading edge at x = 0, bottom at z = 0,
@@ -494,7 +494,9 @@ def tool_pass(source, tool, speed, depth, travel, zones=None, window=None, durat
     particle count stays bounded for any travel.  Both lay out the same slabs, so the soil the
     tool meets is the same.  The window needs sleeping (default sleep_distance = ahead / 2;
     the study is in docs/dem.md): the front sleeps, so each new slab continues a still
-    packing.  Keyword arguments go to the dem effect (sleep_distance, rolling, ...).
+    packing.  duration: the outer step (s); a sleeper touched by a moving particle wakes at the
+    next outer step, and with 2.5 ms steps that lag raised the draft (docs/dem.md), with 1 ms
+    it did not.  Keyword arguments go to the dem effect (sleep_distance, rolling, ...).
     zones: a Zones (default: thirds of the travel), on the tool's leading-edge x.
     Returns a ToolPass."""
     import time as _time

@@ -418,8 +418,6 @@ static int remove_escaped(WearEffect *e, DemState *s, WearScene *scene) {
   free(flag);
   if (rc)
     return rc;
-  if (s->sleep.touched) /* the sleepers' touch marks are by index: now stale */
-    memset(s->sleep.touched, 0, (size_t)s->sleep.cap);
   s->escaped += out;
   wear_effect_log(e, WEAR_LOG_WARNING, "%lld particles left the domain at t = %.6g s: removed "
                   "(%lld so far)", (long long)out, s->time, (long long)s->escaped);
@@ -525,6 +523,8 @@ static int dem_step(WearEffect *e, void *state, WearScene *scene, double *advanc
   }
   s->time = t0 + duration;
   *advance = duration;
+  if (dem_sleep_keep_touches(&s->sleep, &a))
+    return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory keeping the sleepers' touches");
   if (s->acc.tri_impulse)
     for (int64_t k = 0; k < 3 * s->surfs[s->tool].ntris; k++)
       s->acc.tri_force[k] = s->acc.tri_impulse[k] / duration;
@@ -593,7 +593,7 @@ static int dem_checkpoint(WearEffect *e, void *state, WearBlob *out) {
   if (!rc && s->hist_w.n)
     rc = wear_blob_append(out, s->hist_w.h, (size_t)s->hist_w.n * sizeof *s->hist_w.h);
   if (!rc) /* optional tail: the sleepers touched in the last outer step (particle indices) */
-    rc = dem_sleep_checkpoint(&s->sleep, s->n_ref, out);
+    rc = dem_sleep_checkpoint(&s->sleep, out);
   return rc;
 }
 

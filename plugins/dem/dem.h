@@ -217,8 +217,8 @@ typedef struct DemSleep {
   uint8_t *flag;     /* per particle index: 1 asleep in this outer step */
   int32_t *list;     /* the sleepers' indices */
   uint8_t *touched;  /* per particle index: touched by a moving particle in this outer step */
-  uint64_t gen;      /* particle generation the flags belong to */
-  int restored;      /* touched marks read from a checkpoint: keep them at the first update */
+  int64_t *ids;      /* ids of the sleepers touched in the last outer step, sorted */
+  int64_t nids, cap_ids;
   int64_t n, cap;
 } DemSleep;
 
@@ -275,8 +275,10 @@ int dem_sleep_update(DemState *s, const DemArrays *a, double horizon, uint64_t g
 void dem_sleep_hold(const DemState *s, const DemArrays *a);
 void dem_sleep_free(DemSleep *z);
 /* The touched marks across a checkpoint: nothing when there are none (older checkpoints
- * read the same), else a count and the particle indices. */
-int dem_sleep_checkpoint(const DemSleep *z, int64_t n, WearBlob *out);
+ * read the same), else a count and the particle ids. */
+int dem_sleep_checkpoint(const DemSleep *z, WearBlob *out);
+/* At the end of an outer step: the touched marks by particle id. */
+int dem_sleep_keep_touches(DemSleep *z, const DemArrays *a);
 int dem_sleep_restore(DemSleep *z, const void *data, size_t size);
 /* Particles i and j touch and exactly one sleeps: when the other moves faster than
  * sleep_speed the sleeper is marked to wake at the next outer step (from the force loop). */

@@ -14,7 +14,9 @@
  *   - no particle that touches it (centres closer than r_i + r_j) is moving faster than
  *     sleep_speed.
  * During the outer step the force loop marks each sleeper that a particle faster than
- * sleep_speed touches (a sphere bouncing on it, say); it is awake in the next outer step.
+ * sleep_speed touches (a sphere bouncing on it, say); the marks are kept by particle id at the
+ * end of the step (particles may be added or removed before the next) and the sleeper is
+ * awake in the next outer step.
  * A touch therefore wakes a sleeper at the next outer step: a disturbance spreads into
  * sleeping soil by one contact per outer step, slower than a tool at 1 m/s or more, so
  * sleep_distance must cover the soil the tool moves (its zone of influence, a few working
@@ -60,10 +62,23 @@ int dem_sleep_update(DemState *s, const DemArrays *a, double horizon, uint64_t g
     memset(z->touched + z->cap, 0, (size_t)(a->n - z->cap));
     z->cap = a->n;
   }
-  if (gen != z->gen && !z->restored) /* particles added or removed: the marks are stale */
-    memset(z->touched, 0, (size_t)a->n);
-  z->gen = gen;
-  z->restored = 0;
+  (void)gen;
+  /* the marks of the last outer step, kept by particle id (particles may have been added or
+   * removed since): back onto this step's indices */
+  memset(z->touched, 0, (size_t)a->n);
+  if (z->nids)
+    for (int64_t i = 0; i < a->n; i++) {
+      int64_t lo_k = 0, hi_k = z->nids;
+      while (lo_k < hi_k) {
+        int64_t mid = (lo_k + hi_k) / 2;
+        if (z->ids[mid] < a->id[i])
+          lo_k = mid + 1;
+        else
+          hi_k = mid;
+      }
+      z->touched[i] = lo_k < z->nids && z->ids[lo_k] == a->id[i];
+    }
+  z->nids = 0;
   double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
   int have_tool = s->tool >= 0 && s->surfs[s->tool].nnodes > 0;
   if (have_tool) { /* the box the tool sweeps over the coming outer step */
@@ -91,7 +106,7 @@ int dem_sleep_update(DemState *s, const DemArrays *a, double horizon, uint64_t g
                 gain < z->speed;
     int far = !have_tool || box_distance(lo, hi, a->x + 3 * i) > z->distance;
     z->flag[i] = (uint8_t)(still && far && !z->touched[i]);
-    z->touched[i] = 0;
+    z->touched[i] = 0; /* from here on: touched in this outer step (force loop) */
   }
   /* something moving touches it: it stays awake */
   const DemPairs *P = &s->pairs;
@@ -134,23 +149,47 @@ void dem_sleep_free(DemSleep *z) {
   free(z->flag);
   free(z->list);
   free(z->touched);
+  free(z->ids);
   memset(z, 0, sizeof *z);
 }
 
-int dem_sleep_checkpoint(const DemSleep *z, int64_t n, WearBlob *out) {
-  int64_t count = 0;
-  for (int64_t i = 0; z->touched && i < n && i < z->cap; i++)
-    count += z->touched[i] != 0;
-  if (!count)
+static int cmp_id(const void *a, const void *b) {
+  int64_t x = *(const int64_t *)a, y = *(const int64_t *)b;
+  return (x > y) - (x < y);
+}
+
+int dem_sleep_keep_touches(DemSleep *z, const DemArrays *a) {
+  z->nids = 0;
+  if (!z->touched || z->n == 0)
     return WEAR_OK;
-  int rc = wear_blob_append(out, &count, sizeof count);
-  for (int64_t i = 0; !rc && i < n && i < z->cap; i++)
-    if (z->touched[i])
-      rc = wear_blob_append(out, &i, sizeof i);
+  for (int64_t i = 0; i < a->n && i < z->cap; i++) {
+    if (!z->touched[i])
+      continue;
+    if (z->nids == z->cap_ids) {
+      int64_t cap = z->cap_ids ? 2 * z->cap_ids : 64;
+      int64_t *g = realloc(z->ids, (size_t)cap * sizeof *g);
+      if (!g)
+        return WEAR_ERR_MEMORY;
+      z->ids = g;
+      z->cap_ids = cap;
+    }
+    z->ids[z->nids++] = a->id[i];
+  }
+  qsort(z->ids, (size_t)z->nids, sizeof *z->ids, cmp_id);
+  return WEAR_OK;
+}
+
+int dem_sleep_checkpoint(const DemSleep *z, WearBlob *out) {
+  if (!z->nids)
+    return WEAR_OK;
+  int rc = wear_blob_append(out, &z->nids, sizeof z->nids);
+  if (!rc)
+    rc = wear_blob_append(out, z->ids, (size_t)z->nids * sizeof *z->ids);
   return rc;
 }
 
 int dem_sleep_restore(DemSleep *z, const void *data, size_t size) {
+  z->nids = 0;
   if (size == 0)
     return WEAR_OK;
   int64_t count;
@@ -159,37 +198,14 @@ int dem_sleep_restore(DemSleep *z, const void *data, size_t size) {
   memcpy(&count, data, sizeof count);
   if (count < 0 || size != sizeof count + (size_t)count * sizeof(int64_t))
     return WEAR_ERR_FORMAT;
-  const int64_t *idx = (const int64_t *)((const char *)data + sizeof count);
-  int64_t top = 0;
-  for (int64_t k = 0; k < count; k++) {
-    int64_t i;
-    memcpy(&i, idx + k, sizeof i);
-    if (i < 0)
-      return WEAR_ERR_FORMAT;
-    top = i + 1 > top ? i + 1 : top;
-  }
-  if (top > z->cap) {
-    uint8_t *t = realloc(z->touched, (size_t)top);
-    if (!t)
+  if (count > z->cap_ids) {
+    int64_t *g = realloc(z->ids, (size_t)count * sizeof *g);
+    if (!g)
       return WEAR_ERR_MEMORY;
-    memset(t + z->cap, 0, (size_t)(top - z->cap));
-    z->touched = t;
-    /* flag and list grow with touched at the next update */
-    uint8_t *f = realloc(z->flag, (size_t)top);
-    int32_t *l = realloc(z->list, (size_t)top * sizeof *l);
-    if (f)
-      z->flag = f;
-    if (l)
-      z->list = l;
-    if (!f || !l)
-      return WEAR_ERR_MEMORY;
-    z->cap = top;
+    z->ids = g;
+    z->cap_ids = count;
   }
-  for (int64_t k = 0; k < count; k++) {
-    int64_t i;
-    memcpy(&i, idx + k, sizeof i);
-    z->touched[i] = 1;
-  }
-  z->restored = 1;
+  memcpy(z->ids, (const char *)data + sizeof count, (size_t)count * sizeof *z->ids);
+  z->nids = count;
   return WEAR_OK;
 }

@@ -137,7 +137,7 @@ def test_moving_window_keeps_the_particle_count_bounded_and_accounts_for_every_p
         small_bin):
     src = dem.SoilSource(small_bin.path)
     r = dem.tool_pass(src, dem.plate(0.008, 0.02, 45), speed=1.5, depth=0.008, travel=0.09,
-                      window=(0.025, 0.03))
+                      window=(0.025, 0.03), duration=5e-3)
     n = r.particles_series
     half = len(n) // 2
     # the window moves with the tool: what it holds does not grow with travel (10 %: one slab
@@ -148,8 +148,10 @@ def test_moving_window_keeps_the_particle_count_bounded_and_accounts_for_every_p
     assert r.final_particles == r.inserted - r.removed - r.dropped
     assert r.removed > 0
     # dropped: where the small source (13 mm of interior) wraps, and the first front's slump
-    # in the first outer step (it was cut from a bed, so not at rest): 2.7 % measured; a front
-    # left awake slumps at every step and loses ~13 % (measured), so 5 % tells them apart
+    # in the first outer step (it was cut from a bed, so not at rest): 2.7 % measured with
+    # 5 ms steps; a front left awake slumps at every step and loses ~13 % (measured), so 5 %
+    # tells them apart.  (With 1 ms steps each wrap falls between slabs and 8.5 % is dropped
+    # from this tiny source, nearly all at its seams.)
     assert r.dropped <= 0.05 * r.inserted
     assert r.test_rows >= 3 and np.all(np.isfinite(r.draft_series))
     assert r.draft > 0  # the soil resists the plate
