@@ -11,6 +11,8 @@
  *   - its speed and its surface spin speed |w| r are below sleep_speed, and so is the speed
  *     its present force would give it over the outer step (|F| duration / m: a sphere at
  *     the top of a bounce is slow, not at rest), and
+ *   - it touches another particle or a plane wall (a sphere just placed in the air at rest,
+ *     with no force evaluated yet, does not sleep), and
  *   - no particle that touches it (centres closer than r_i + r_j) is moving faster than
  *     sleep_speed.
  * During the outer step the force loop marks each sleeper that a particle faster than
@@ -108,24 +110,38 @@ int dem_sleep_update(DemState *s, const DemArrays *a, double horizon, uint64_t g
     z->flag[i] = (uint8_t)(still && far && !z->touched[i]);
     z->touched[i] = 0; /* from here on: touched in this outer step (force loop) */
   }
-  /* something moving touches it: it stays awake */
+  /* bit 4: supported, touching another particle or a plane wall (a sphere placed in the air
+   * at rest, with no force evaluated yet, is not at rest); a candidate touched by something
+   * moving stays awake (bit 2, so that it wakes no other in this pass) */
   const DemPairs *P = &s->pairs;
   for (int64_t k = 0; k < P->n; k++) {
     const int32_t i = P->i[k], j = P->j[k];
-    if (z->flag[i] == z->flag[j])
-      continue;
     const double *xi = a->x + 3 * i, *xj = a->x + 3 * j;
     double d[3] = {xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]};
     double sum = a->r[i] + a->r[j];
     if (dem_dot(d, d) >= sum * sum)
       continue;
-    int32_t sl = z->flag[i] ? i : j, aw = z->flag[i] ? j : i;
+    int ci = z->flag[i] & 1, cj = z->flag[j] & 1;
+    z->flag[i] |= 4;
+    z->flag[j] |= 4;
+    if (ci == cj)
+      continue;
+    int32_t sl = ci ? i : j, aw = ci ? j : i;
     const double *v = a->v + 3 * aw;
     if (dem_dot(v, v) >= vs2)
-      z->flag[sl] = 2; /* woken (2 until the end of this pass, so it wakes no other) */
+      z->flag[sl] |= 2;
   }
+  for (int64_t i = 0; i < a->n; i++)
+    for (int w = 0; w < s->nplanes && !(z->flag[i] & 4); w++) {
+      const DemPlane *pl = &s->planes[w];
+      double d[3] = {a->x[3 * i] - pl->p[0], a->x[3 * i + 1] - pl->p[1],
+                     a->x[3 * i + 2] - pl->p[2]};
+      if (fabs(dem_dot(d, pl->n)) < a->r[i])
+        z->flag[i] |= 4;
+    }
   for (int64_t i = 0; i < a->n; i++) {
-    if (z->flag[i] == 1) {
+    if (z->flag[i] == (1 | 4)) {
+      z->flag[i] = 1;
       z->list[z->n++] = (int32_t)i;
       memset(a->v + 3 * i, 0, 3 * sizeof(double));
       memset(a->w + 3 * i, 0, 3 * sizeof(double));

@@ -3,7 +3,8 @@
  *   - with no tool every particle at rest sleeps: the bed is then exactly still (positions
  *     unchanged bit for bit, kinetic energy 0) and the series counts them all;
  *   - a sphere dropped onto the sleeping bed does not pass through it (sleepers are obstacles)
- *     and wakes the sleepers it touches at the next outer step;
+ *     and wakes the sleepers it touches at the next outer step, also when particles were
+ *     added in between;
  *   - with a plate moving through the bed, every sleeper (velocity exactly 0) lies farther
  *     than sleep_distance from the box the plate sweeps, and particles near it are awake;
  *   - a restart from a checkpoint with sleeping on continues bit-identically. */
@@ -98,6 +99,9 @@ int main(void) {
     ztop = fmax(ztop, x0[3 * i + 2] + dem_arr(s, WEAR_P_RADIUS)[i]);
   dem_add(s, 0.5 * BX, 0.5 * BY, ztop + 1.1 * R, R, 2550, 0, 0, -0.5);
   CHECK_OK(ctx, wear_scene_run(s, 1));
+  /* particles added between the steps (as the moving window does) must not lose the marks
+   * of the sleepers touched in the last step: one more sphere, 20 mm above a far corner */
+  dem_add(s, BX - 2 * R, BY - 2 * R, ztop + 0.02, R, 2550, 0, 0, 0);
   CHECK_OK(ctx, wear_scene_run(s, 1));
   double woke = n - dem_series_last(s, "sleeping");
   double zdrop = dem_arr(s, WEAR_P_POSITION)[3 * n + 2];
