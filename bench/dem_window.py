@@ -10,7 +10,7 @@ docs/dem_window.csv and docs/dem_window.svg.
 
 usage (from a build tree's environment, see docs/dem.md):
     PYTHONPATH=build WEAR_DATA_PATH=data WEAR_PLUGIN_PATH=build/plugins/dem \
-        python bench/dem_window.py [--quick]
+        python bench/dem_window.py [--quick] [--duration 1e-3]
     ... python bench/dem_window.py --seeds 12,13   # full / sleeping / window on other bins
 """
 import csv
@@ -29,7 +29,9 @@ BIN = (0.06, 0.04, 0.025) if not QUICK else (0.04, 0.03, 0.02)
 DEPTH = 0.012 if not QUICK else 0.008
 TRAVEL = 0.12 if not QUICK else 0.06
 TOOL = dem.plate(0.016 if not QUICK else 0.01, 0.03, 45)
-DURATION = 2.5e-3
+# outer step (s): the committed docs/dem_window.csv and dem_window_seeds.csv were made with
+# 2.5 ms, before two fixes to sleeping (docs/dem.md); 1 ms is what tool_pass now uses
+DURATION = float(sys.argv[sys.argv.index("--duration") + 1]) if "--duration" in sys.argv else 1e-3
 
 
 def run(label, speed=1.5, window=None, **kw):
