@@ -60,7 +60,10 @@ static const WearParamSpec params[] = {
    "rest sleep (frozen, their contacts not evaluated) for that outer step; 0: no sleeping"},
   {"sleep_speed", WEAR_PARAM_REAL, "m/s", 5e-3, NULL, 0, 100, 1, 0, NULL,
    "a particle has come to rest when its speed and its spin times its radius are below this; "
-   "a sleeper touched by a particle faster than this wakes"},
+   "a sleeper touched by a particle faster than this wakes (unless wake_speed is set)"},
+  {"wake_speed", WEAR_PARAM_REAL, "m/s", 0, NULL, 0, 100, 0, 0, NULL,
+   "a sleeper touched by a particle faster than this wakes at the next outer step; 0: "
+   "sleep_speed.  Above the speeds of soil re-settling it keeps a wake from spreading"},
 };
 
 static const char *const provides[] = {"contact_force_slip", "slip_distance", "normal_impulse",
@@ -488,6 +491,9 @@ static int dem_step(WearEffect *e, void *state, WearScene *scene, double *advanc
     wear_surface_get_motion(s->surfs[k].s, s->surfs[k].v, s->surfs[k].w, s->surfs[k].origin);
   s->sleep.distance = wear_effect_real(e, "sleep_distance"); /* may change between steps */
   s->sleep.speed = wear_effect_real(e, "sleep_speed");
+  s->sleep.wake = wear_effect_real(e, "wake_speed");
+  if (s->sleep.wake <= 0)
+    s->sleep.wake = s->sleep.speed;
   s->sleep.n = 0;
   if (s->sleep.distance > 0) {
     if (s->nsurf && dem_surfaces_update(s, s->time))

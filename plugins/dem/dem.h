@@ -214,6 +214,7 @@ typedef struct DemAccum {
 typedef struct DemSleep {
   double distance;   /* m: from the tool's bounding box; <= 0: sleeping off */
   double speed;      /* m/s: below it (and |w| r below it) a particle has come to rest */
+  double wake;       /* m/s: a touch by a particle faster than this wakes a sleeper */
   uint8_t *flag;     /* per particle index: 1 asleep in this outer step */
   int32_t *list;     /* the sleepers' indices */
   uint8_t *touched;  /* per particle index: touched by a moving particle in this outer step */
@@ -281,10 +282,10 @@ int dem_sleep_checkpoint(const DemSleep *z, WearBlob *out);
 int dem_sleep_keep_touches(DemSleep *z, const DemArrays *a);
 int dem_sleep_restore(DemSleep *z, const void *data, size_t size);
 /* Particles i and j touch and exactly one sleeps: when the other moves faster than
- * sleep_speed the sleeper is marked to wake at the next outer step (from the force loop). */
+ * wake_speed the sleeper is marked to wake at the next outer step (from the force loop). */
 static inline void dem_sleep_touch(DemState *s, const DemArrays *a, int32_t i, int32_t j) {
   const int32_t sl = s->sleep.flag[i] ? i : j, aw = s->sleep.flag[i] ? j : i;
   const double *v = a->v + 3 * aw;
-  if (v[0] * v[0] + v[1] * v[1] + v[2] * v[2] >= s->sleep.speed * s->sleep.speed)
+  if (v[0] * v[0] + v[1] * v[1] + v[2] * v[2] >= s->sleep.wake * s->sleep.wake)
     s->sleep.touched[sl] = 1;
 }

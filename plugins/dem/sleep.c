@@ -14,9 +14,9 @@
  *   - it touches another particle or a plane wall (a sphere just placed in the air at rest,
  *     with no force evaluated yet, does not sleep), and
  *   - no particle that touches it (centres closer than r_i + r_j) is moving faster than
- *     sleep_speed.
+ *     wake_speed (default sleep_speed).
  * During the outer step the force loop marks each sleeper that a particle faster than
- * sleep_speed touches (a sphere bouncing on it, say); the marks are kept by particle id at the
+ * wake_speed touches (a sphere bouncing on it, say); the marks are kept by particle id at the
  * end of the step (particles may be added or removed before the next) and the sleeper is
  * awake in the next outer step.
  * A touch therefore wakes a sleeper at the next outer step: a disturbance spreads into
@@ -97,7 +97,7 @@ int dem_sleep_update(DemState *s, const DemArrays *a, double horizon, uint64_t g
     if (wear_surface_positions(T->s, s->time, T->x) != WEAR_OK)
       return WEAR_ERR_ARGUMENT;
   }
-  const double vs2 = z->speed * z->speed;
+  const double vs2 = z->speed * z->speed, vw2 = z->wake * z->wake;
   for (int64_t i = 0; i < a->n; i++) {
     const double *v = a->v + 3 * i, *w = a->w + 3 * i;
     /* at rest: slow, and its force would not make it fast within the outer step (a sphere
@@ -128,7 +128,7 @@ int dem_sleep_update(DemState *s, const DemArrays *a, double horizon, uint64_t g
       continue;
     int32_t sl = ci ? i : j, aw = ci ? j : i;
     const double *v = a->v + 3 * aw;
-    if (dem_dot(v, v) >= vs2)
+    if (dem_dot(v, v) >= vw2)
       z->flag[sl] |= 2;
   }
   for (int64_t i = 0; i < a->n; i++)
