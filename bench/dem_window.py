@@ -16,6 +16,7 @@ usage (from a build tree's environment, see docs/dem.md):
 import csv
 import os
 import sys
+import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -58,7 +59,7 @@ def repeat(seeds):
     global SRC
     out = os.path.join(DOCS, "dem_window_seeds.csv")
     for seed in seeds:
-        SRC = os.path.join(os.environ.get("TMPDIR", "/tmp"), f"dem_window_source{seed}.h5")
+        SRC = os.path.join(tempfile.gettempdir(), f"dem_window_source{seed}.h5")
         dem.soil_bin(BIN, seed=seed, path=SRC)
         rows = [run("full bin"), run("full bin, sleep 2 x depth", sleep_distance=2 * DEPTH),
                 run("window", window=(0.04, 0.06), sleep_distance=2 * DEPTH)]
@@ -75,7 +76,7 @@ if __name__ == "__main__":
     if "--seeds" in sys.argv:  # e.g. --seeds 12,13: the comparison repeated on other bins
         repeat([int(v) for v in sys.argv[sys.argv.index("--seeds") + 1].split(",")])
         sys.exit(0)
-    SRC = os.path.join(os.environ.get("TMPDIR", "/tmp"), "dem_window_source.h5")
+    SRC = os.path.join(tempfile.gettempdir(), "dem_window_source.h5")
     t = time.perf_counter()
     b = dem.soil_bin(BIN, seed=11, path=SRC)
     print(f"source bin {b} in {time.perf_counter() - t:.1f} s wall", flush=True)
