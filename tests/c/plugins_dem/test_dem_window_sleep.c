@@ -7,7 +7,8 @@
  *     added in between;
  *   - with a plate moving through the bed, every sleeper (velocity exactly 0) lies farther
  *     than sleep_distance from the box the plate sweeps, and particles near it are awake;
- *   - a restart from a checkpoint with sleeping on continues bit-identically. */
+ *   - a restart from a checkpoint with sleeping on continues bit-identically;
+ *   - with wake_speed above the dropped sphere's speed nothing is woken. */
 #include <stdint.h>
 
 #include "dem_test.h"
@@ -55,6 +56,33 @@ static double *copy(WearScene *s, int which) {
   double *c = malloc((size_t)n * 3 * sizeof *c);
   memcpy(c, dem_arr(s, which), (size_t)n * 3 * sizeof *c);
   return c;
+}
+
+/* wake_speed above the dropped sphere's speed: it still stops on the sleeping bed (sleepers
+ * are obstacles) but wakes nobody */
+static void wake_threshold(WearCtx *ctx) {
+  WearEffect *eff;
+  WearSurface *tool;
+  WearScene *s = bed(ctx, &eff, &tool);
+  CHECK_OK(ctx, wear_effect_set_real(eff, "sleep_distance", 0.01));
+  CHECK_OK(ctx, wear_effect_set_real(eff, "sleep_speed", 0.01));
+  CHECK_OK(ctx, wear_effect_set_real(eff, "wake_speed", 1.0));
+  CHECK_OK(ctx, wear_scene_setup(s));
+  CHECK_OK(ctx, wear_scene_run(s, 20));
+  const int64_t n = wear_particles_count(wear_scene_particles(s));
+  CHECK(dem_series_last(s, "sleeping") == n);
+  double ztop = 0;
+  for (int64_t i = 0; i < n; i++)
+    ztop = fmax(ztop, dem_arr(s, WEAR_P_POSITION)[3 * i + 2] + dem_arr(s, WEAR_P_RADIUS)[i]);
+  dem_add(s, 0.5 * BX, 0.5 * BY, ztop + 1.1 * R, R, 2550, 0, 0, -0.5);
+  CHECK_OK(ctx, wear_scene_run(s, 2));
+  double woke = n - dem_series_last(s, "sleeping");
+  double zdrop = dem_arr(s, WEAR_P_POSITION)[3 * n + 2];
+  printf("wake_speed 1 m/s: dropped sphere at z %.2f mm (bed top %.2f mm), %.0f woken\n",
+         1e3 * zdrop, 1e3 * ztop, woke);
+  CHECK(woke == 0);
+  CHECK(zdrop > ztop - 2 * R);
+  wear_scene_destroy(&s);
 }
 
 int main(void) {
@@ -176,6 +204,7 @@ int main(void) {
   free(xa);
   free(x0);
   wear_scene_destroy(&s);
+  wake_threshold(ctx);
   wear_ctx_destroy(&ctx);
   CHECK_DONE();
 }
