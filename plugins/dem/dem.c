@@ -55,10 +55,19 @@ static const WearParamSpec params[] = {
    "counted and warned about (empty: no limit)"},
   {"series", WEAR_PARAM_STRING, "", 0, "dem", 0, 0, 0, 0, NULL,
    "time series: draft force, contacts on the tool, kinetic energy, ... per outer step"},
+  {"sleep_distance", WEAR_PARAM_REAL, "m", 0, NULL, 0, 1e3, 0, 0, NULL,
+   "particles farther than this from the box the tool sweeps in the outer step that came to "
+   "rest sleep (frozen, their contacts not evaluated) for that outer step; 0: no sleeping"},
+  {"sleep_speed", WEAR_PARAM_REAL, "m/s", 5e-3, NULL, 0, 100, 1, 0, NULL,
+   "a particle has come to rest when its speed and its spin times its radius are below this; "
+   "a sleeper touched by a particle faster than this wakes (unless wake_speed is set)"},
+  {"wake_speed", WEAR_PARAM_REAL, "m/s", 0, NULL, 0, 100, 0, 0, NULL,
+   "a sleeper touched by a particle faster than this wakes at the next outer step; 0: "
+   "sleep_speed.  Above the speeds of soil re-settling it keeps a wake from spreading"},
 };
 
 static const char *const provides[] = {"contact_force_slip", "slip_distance", "normal_impulse",
-                                       "contact_count", NULL};
+                                       "contact_count", "contact_force", NULL};
 
 static const char *const field_names[4] = {"contact_force_slip", "slip_distance",
                                            "normal_impulse", "contact_count"};
@@ -70,6 +79,8 @@ static void state_free(void *p) {
     return;
   free(s->pair);
   free(s->planes);
+  free(s->acc.tri_impulse);
+  dem_sleep_free(&s->sleep);
   for (int k = 0; k < s->nsurf; k++) {
     free(s->surfs[k].x);
     free(s->surfs[k].x_ref);
@@ -191,6 +202,8 @@ static int dem_setup(WearEffect *e, void *state, WearScene *scene) {
   s->g[1] = wear_effect_real(e, "gravity_y");
   s->g[2] = wear_effect_real(e, "gravity_z");
   s->skin_ratio = wear_effect_real(e, "skin");
+  s->sleep.distance = wear_effect_real(e, "sleep_distance");
+  s->sleep.speed = wear_effect_real(e, "sleep_speed");
   int rc = parse_domain(e, s);
   if (rc)
     return rc;
@@ -277,6 +290,18 @@ static int dem_setup(WearEffect *e, void *state, WearScene *scene) {
     s->acc.slip = slot[1];
     s->acc.impulse = slot[2];
     s->acc.count = slot[3];
+    /* the mean force of the particles on each triangle over the outer step (N, 3 components),
+     * the load the elastic plugin puts on the tool */
+    WearField *ff;
+    rc = wear_scene_add_field(scene, "contact_force", "N", WEAR_LOC_SURFACE, 3,
+                              wear_surface_name(T->s), &ff);
+    if (rc)
+      return rc;
+    s->acc.tri_force = wear_field_data(ff);
+    free(s->acc.tri_impulse);
+    s->acc.tri_impulse = calloc((size_t)(T->ntris ? T->ntris : 1) * 3, sizeof(double));
+    if (!s->acc.tri_impulse)
+      return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory for contact_force");
     s->accum_on = 1;
   }
   DemArrays a;
@@ -458,10 +483,25 @@ static int dem_step(WearEffect *e, void *state, WearScene *scene, double *advanc
     memset(s->acc.impulse, 0, (size_t)nt * sizeof(double));
     memset(s->acc.count, 0, (size_t)nt * sizeof(double));
   }
+  if (s->acc.tri_impulse) /* contact_force is always the mean over this outer step */
+    memset(s->acc.tri_impulse, 0, (size_t)s->surfs[s->tool].ntris * 3 * sizeof(double));
   memset(s->acc.force, 0, sizeof s->acc.force);
   s->acc.contacts = 0;
   for (int k = 0; k < s->nsurf; k++) /* the motion may be changed between outer steps */
     wear_surface_get_motion(s->surfs[k].s, s->surfs[k].v, s->surfs[k].w, s->surfs[k].origin);
+  s->sleep.distance = wear_effect_real(e, "sleep_distance"); /* may change between steps */
+  s->sleep.speed = wear_effect_real(e, "sleep_speed");
+  s->sleep.wake = wear_effect_real(e, "wake_speed");
+  if (s->sleep.wake <= 0)
+    s->sleep.wake = s->sleep.speed;
+  s->sleep.n = 0;
+  if (s->sleep.distance > 0) {
+    if (s->nsurf && dem_surfaces_update(s, s->time))
+      return wear_effect_error(e, WEAR_ERR_ARGUMENT, "surface positions failed");
+    if (dem_sleep_update(s, &a, duration, gen))
+      return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory for the sleep flags");
+    dem_sleep_hold(s, &a);
+  }
   const double t0 = s->time;
   for (int64_t k = 0; k < nsub; k++) {
     dem_kick(a.n, a.v, a.w, a.f, a.t, a.m, a.r, 0.5 * dt);
@@ -477,6 +517,8 @@ static int dem_step(WearEffect *e, void *state, WearScene *scene, double *advanc
     rc = dem_forces(s, &a, dt, s->tool >= 0, dt);
     if (rc)
       return wear_effect_error(e, rc, "out of memory in the force loop");
+    if (s->sleep.n)
+      dem_sleep_hold(s, &a);
     dem_kick(a.n, a.v, a.w, a.f, a.t, a.m, a.r, 0.5 * dt);
     s->steps++;
     if ((k & 63) == 63 || k == nsub - 1) {
@@ -487,6 +529,11 @@ static int dem_step(WearEffect *e, void *state, WearScene *scene, double *advanc
   }
   s->time = t0 + duration;
   *advance = duration;
+  if (dem_sleep_keep_touches(&s->sleep, &a))
+    return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory keeping the sleepers' touches");
+  if (s->acc.tri_impulse)
+    for (int64_t k = 0; k < 3 * s->surfs[s->tool].ntris; k++)
+      s->acc.tri_force[k] = s->acc.tri_impulse[k] / duration;
   /* series */
   double ke = 0;
   for (int64_t i = 0; i < a.n; i++) {
@@ -502,7 +549,7 @@ static int dem_step(WearEffect *e, void *state, WearScene *scene, double *advanc
     if (rc)
       return rc;
   }
-  double row[15] = {s->time,
+  double row[16] = {s->time,
                     s->acc.force[0] / (double)nsub,
                     s->acc.force[1] / (double)nsub,
                     s->acc.force[2] / (double)nsub,
@@ -516,13 +563,14 @@ static int dem_step(WearEffect *e, void *state, WearScene *scene, double *advanc
                     s->dt,
                     dt,
                     s->dt_limit,
-                    (double)s->rebuilds};
+                    (double)s->rebuilds,
+                    (double)s->sleep.n};
   return wear_scene_series_append(
       scene, wear_effect_string(e, "series"),
       "time[s],force_x[N],force_y[N],force_z[N],contacts[1],contacts_end[1],force_end_x[N],"
       "force_end_y[N],force_end_z[N],kinetic_energy[J],particles[1],time_step[s],"
-      "substep[s],rayleigh_step[s],rebuilds[1]",
-      15, row);
+      "substep[s],rayleigh_step[s],rebuilds[1],sleeping[1]",
+      16, row);
 }
 
 /* ---- checkpoint: header, x_ref, pair and wall histories ----------------------------------- */
@@ -550,6 +598,8 @@ static int dem_checkpoint(WearEffect *e, void *state, WearBlob *out) {
     rc = wear_blob_append(out, pp->h, (size_t)pp->n * sizeof *pp->h);
   if (!rc && s->hist_w.n)
     rc = wear_blob_append(out, s->hist_w.h, (size_t)s->hist_w.n * sizeof *s->hist_w.h);
+  if (!rc) /* optional tail: the sleepers touched in the last outer step (particle indices) */
+    rc = dem_sleep_checkpoint(&s->sleep, out);
   return rc;
 }
 
@@ -562,8 +612,9 @@ static int dem_restore(WearEffect *e, void *state, const void *data, size_t n) {
   memcpy(&h, data, sizeof h);
   size_t want = sizeof h + (size_t)h.n_ref * 3 * sizeof(double) +
                 (size_t)(h.npp + h.nw) * sizeof(DemHist);
+  size_t tail = n > want ? n - want : 0;
   if (h.magic != DEM_CK_MAGIC || h.version != 1 || h.n_ref < 0 || h.npp < 0 || h.nw < 0 ||
-      n != want)
+      n < want)
     return wear_effect_error(e, WEAR_ERR_FORMAT,
                              "checkpoint state: %zu bytes, not a DEM state of version 1", n);
   const char *p = (const char *)data + sizeof h;
@@ -593,6 +644,10 @@ static int dem_restore(WearEffect *e, void *state, const void *data, size_t n) {
   p += (size_t)h.npp * sizeof(DemHist);
   memcpy(s->hist_w.h, p, (size_t)h.nw * sizeof(DemHist));
   s->hist_w.n = h.nw;
+  p += (size_t)h.nw * sizeof(DemHist);
+  if (dem_sleep_restore(&s->sleep, p, tail))
+    return wear_effect_error(e, WEAR_ERR_FORMAT, "checkpoint state: the sleep block (%zu bytes) "
+                             "is not a list of touched particles", tail);
   s->restored = 1;
   s->gen = 0;
   return WEAR_OK;

@@ -10,6 +10,7 @@
  *   walls.c            plane walls
  *   mesh_contact.c     particle-triangle contact (face / edge / vertex, no double push)
  *   integrate.c        velocity Verlet for translation and rotation
+ *   sleep.c            sleeping of particles far from the tool that came to rest
  *   dem.c              the descriptor, parameters, setup, step, checkpoint
  */
 #ifndef WEAR_DEM_H
@@ -200,11 +201,27 @@ typedef struct DemAccum {
   double *slip;       /* m: sum of |v_t| dt */
   double *impulse;    /* N s: sum of F_n dt */
   double *count;      /* 1: contacts begun */
+  double *tri_impulse; /* N s, 3 per triangle: sum of F dt of the particles on each triangle in
+                        * this outer step (scratch; contact_force = tri_impulse / duration) */
+  double *tri_force;  /* N, 3 per triangle: the contact_force field */
   double force[3];    /* N: sum over steps of the force of the particles on the tool */
   double contacts;    /* sum over steps of the number of particle contacts on the tool */
   int64_t ncontacts_now;
   double tool_force_now[3];
 } DemAccum;
+
+/* sleep.c: particles far from the tool that came to rest (flags set each outer step) */
+typedef struct DemSleep {
+  double distance;   /* m: from the tool's bounding box; <= 0: sleeping off */
+  double speed;      /* m/s: below it (and |w| r below it) a particle has come to rest */
+  double wake;       /* m/s: a touch by a particle faster than this wakes a sleeper */
+  uint8_t *flag;     /* per particle index: 1 asleep in this outer step */
+  int32_t *list;     /* the sleepers' indices */
+  uint8_t *touched;  /* per particle index: touched by a moving particle in this outer step */
+  int64_t *ids;      /* ids of the sleepers touched in the last outer step, sorted */
+  int64_t nids, cap_ids;
+  int64_t n, cap;
+} DemSleep;
 
 typedef struct DemState {
   DemModel model;
@@ -236,6 +253,7 @@ typedef struct DemState {
   DemHistSet hist_w, hist_wn; /* wall and mesh contacts of the last step, and this step's */
   DemAccum acc;
   int accum_on;
+  DemSleep sleep;
 } DemState;
 
 typedef struct DemArrays {
@@ -251,3 +269,23 @@ typedef struct DemArrays {
 int dem_forces(DemState *s, const DemArrays *a, double dt_hist, int accumulate, double dt_acc);
 /* Surface node positions at time t. */
 int dem_surfaces_update(DemState *s, double t);
+/* sleep.c: set the sleep flags for the coming outer step of horizon seconds (zeroes the
+ * sleepers' velocities);
+ * hold the sleepers in place after a force evaluation (zero their force and torque). */
+int dem_sleep_update(DemState *s, const DemArrays *a, double horizon, uint64_t gen);
+void dem_sleep_hold(const DemState *s, const DemArrays *a);
+void dem_sleep_free(DemSleep *z);
+/* The touched marks across a checkpoint: nothing when there are none (older checkpoints
+ * read the same), else a count and the particle ids. */
+int dem_sleep_checkpoint(const DemSleep *z, WearBlob *out);
+/* At the end of an outer step: the touched marks by particle id. */
+int dem_sleep_keep_touches(DemSleep *z, const DemArrays *a);
+int dem_sleep_restore(DemSleep *z, const void *data, size_t size);
+/* Particles i and j touch and exactly one sleeps: when the other moves faster than
+ * wake_speed the sleeper is marked to wake at the next outer step (from the force loop). */
+static inline void dem_sleep_touch(DemState *s, const DemArrays *a, int32_t i, int32_t j) {
+  const int32_t sl = s->sleep.flag[i] ? i : j, aw = s->sleep.flag[i] ? j : i;
+  const double *v = a->v + 3 * aw;
+  if (v[0] * v[0] + v[1] * v[1] + v[2] * v[2] >= s->sleep.wake * s->sleep.wake)
+    s->sleep.touched[sl] = 1;
+}

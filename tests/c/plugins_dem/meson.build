@@ -8,6 +8,8 @@ dem_tests = {
   'mesh': 'test_dem_mesh.c',
   'tool': 'test_dem_tool.c',
   'hard': 'test_dem_hard.c',
+  'bin_contact_force': 'test_dem_bin_contact_force.c',
+  'window_sleep': 'test_dem_window_sleep.c',
 }
 foreach name, src : dem_tests
   if not fs.exists(src)

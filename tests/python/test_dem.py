@@ -1,0 +1,215 @@
+"""pywear.dem scenes: the soil-bin factory (insertion, settling, measurement, save and reuse),
+the zones and moving window of a tool pass, the static angle test.  They run the dem plugin
+through the public scene API; skipped when the plugin is not built."""
+import math
+
+import numpy as np
+import pytest
+
+import pywear
+from pywear import dem
+
+
+def _dem_available():
+    try:
+        pywear.registry.info("dem")
+        return True
+    except pywear.WearError:
+        return False
+
+
+needs_dem = pytest.mark.skipif(not _dem_available(), reason="dem plugin not built / on path")
+
+
+# ---- measurements against exact geometry ---------------------------------------------------
+def test_solid_fraction_of_a_simple_cubic_lattice_is_pi_over_6():
+    # spheres of radius a touching on a cubic lattice of side 2a: the fraction is pi/6 = 0.5236
+    # exactly in any box of whole cells.  A lattice aligned with the sampling grid is the worst
+    # case (every sphere errs the same way; +1.5 % at a/8); at a/16 it is +0.58 %, so 1 %
+    a = 1e-3
+    g = (np.arange(4) + 0.5) * 2 * a
+    x = np.array(np.meshgrid(g, g, g, indexing="ij")).reshape(3, -1).T
+    phi = dem.solid_fraction(x, np.full(len(x), a), (0, 0, 0), (8 * a,) * 3, spacing=a / 16)
+    assert phi == pytest.approx(math.pi / 6, rel=0.01)
+
+
+def test_bed_height_of_a_flat_layer_is_one_diameter():
+    a = 1e-3
+    g = (np.arange(5) + 0.5) * 2 * a
+    xy = np.array(np.meshgrid(g, g, indexing="ij")).reshape(2, -1).T
+    x = np.column_stack([xy, np.full(len(xy), a)])
+    # every column holds a sphere top at exactly 2a (columns of 2 cells): exact up to round-off
+    assert dem.bed_height(x, np.full(len(x), a), (0, 0, 0), (10 * a, 10 * a, 1), cell=4 * a) \
+        == pytest.approx(2 * a, rel=1e-12)
+
+
+def test_insert_spheres_places_without_overlap_inside_the_box_and_repeats_for_a_seed():
+    lo, hi = np.zeros(3), np.array([0.02, 0.015, 0.03])
+    x, r = dem.insert_spheres(lo, hi, 120, 1.5e-3, (0.95, 1.05), seed=7)
+    assert x.shape == (120, 3) and r.shape == (120,)
+    assert np.all(r >= 0.95 * 1.5e-3) and np.all(r <= 1.05 * 1.5e-3)
+    assert np.all(x - r[:, None] >= lo) and np.all(x + r[:, None] <= hi)
+    d = np.linalg.norm(x[:, None, :] - x[None, :, :], axis=2) - (r[:, None] + r[None, :])
+    np.fill_diagonal(d, np.inf)
+    assert d.min() >= 0  # no overlap at all (the insertion tests every neighbour cell)
+    x2, r2 = dem.insert_spheres(lo, hi, 120, 1.5e-3, (0.95, 1.05), seed=7)
+    assert np.array_equal(x, x2) and np.array_equal(r, r2)
+    x3, _ = dem.insert_spheres(lo, hi, 120, 1.5e-3, (0.95, 1.05), seed=8)
+    assert not np.array_equal(x, x3)
+
+
+@pytest.mark.parametrize("kw, key", [(dict(count=2000), "count"), (dict(radius=-1.0), "radius"),
+                                     (dict(hi=(0.002, 1, 1)), "wider")])
+def test_insert_spheres_refuses_what_cannot_be_placed(kw, key):
+    args = dict(lo=(0, 0, 0), hi=(0.02, 0.02, 0.02), count=10, radius=1.5e-3)
+    args.update(kw)
+    with pytest.raises(pywear.RangeError, match=key):
+        dem.insert_spheres(**args)
+
+
+# ---- the soil-bin factory ------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def small_bin(tmp_path_factory):
+    path = tmp_path_factory.mktemp("bin") / "bin.h5"
+    return dem.soil_bin((0.025, 0.025, 0.015), seed=1, path=path)
+
+
+@needs_dem
+def test_soil_bin_settles_conserves_mass_and_packs_like_a_random_packing(small_bin):
+    b = small_bin
+    assert b.count > 300
+    assert b.settled and b.kinetic_energy_per_particle < 1e-10
+    # no particle was lost or created: the bin is closed on five sides and open at the top
+    assert b.mass == b.inserted_mass
+    # core solid fraction: not above random close packing (0.64, nearly equal spheres cannot
+    # pack denser at random) and not below 0.45 (looser than frictional spheres with rolling
+    # resistance settle under gravity; random loose packing of frictional spheres is ~0.55,
+    # rolling friction lowers it).  The seed's field soil, 1270 kg/m^3 at 2550, is 0.498.
+    assert 0.45 <= b.core_solid_fraction <= 0.64
+    assert b.core_bulk_density == pytest.approx(b.core_solid_fraction * 2550.0, rel=1e-12)
+    # the whole-bed density includes the loose layers at the walls and the rough top: lower
+    assert 0.35 * 2550 < b.bulk_density < b.core_bulk_density
+
+
+@needs_dem
+def test_soil_bin_is_saved_reusable_and_deterministic(small_bin, tmp_path):
+    with pywear.Scene.load(small_bin.path) as s:
+        x = np.array(s.particles.array("position"))
+        assert len(s.particles) == small_bin.count
+        assert float(np.sum(s.particles.array("mass"))) == small_bin.mass
+    again = dem.soil_bin((0.025, 0.025, 0.015), seed=1, path=tmp_path / "again.h5")
+    with pywear.Scene.load(again.path) as s:
+        assert np.array_equal(np.array(s.particles.array("position")), x)  # bit-identical
+    assert again.core_solid_fraction == small_bin.core_solid_fraction
+
+
+@needs_dem
+def test_soil_bin_refuses_bad_sizes():
+    with pytest.raises(pywear.RangeError, match="depth"):
+        dem.soil_bin((0.02, 0.02, -0.01))
+    with pytest.raises(pywear.RangeError, match="insert_fraction"):
+        dem.soil_bin((0.02, 0.02, 0.01), insert_fraction=0.5)
+
+
+# ---- tool pass: zones, moving window -------------------------------------------------------
+def test_zones_split_the_travel():
+    z = dem.Zones(0.1, 0.3)
+    assert list(z.of([0.0, 0.099, 0.1, 0.299, 0.3, 5.0])) == [0, 0, 1, 1, 2, 2]
+    t = dem.Zones.thirds(0.9)
+    assert (t.stable_end, t.test_end) == pytest.approx((0.3, 0.6), rel=1e-15)
+    with pytest.raises(pywear.RangeError, match="stable_end"):
+        dem.Zones(0.3, 0.1)
+
+
+def test_plate_is_a_flat_rectangle_at_the_rake_angle():
+    nodes, tris = dem.plate(0.01, 0.02, 30, nw=2, nl=3)
+    assert tris.shape == (12, 3) and nodes.shape == (12, 3)
+    e1 = nodes[tris[:, 1]] - nodes[tris[:, 0]]
+    e2 = nodes[tris[:, 2]] - nodes[tris[:, 0]]
+    area = 0.5 * np.linalg.norm(np.cross(e1, e2), axis=1)
+    assert area.sum() == pytest.approx(0.01 * 0.02, rel=1e-12)  # width x length, exactly
+    top = nodes[:, 2].max()
+    assert top == pytest.approx(0.02 * math.sin(math.radians(30)), rel=1e-12)
+
+
+@needs_dem
+def test_moving_window_keeps_the_particle_count_bounded_and_accounts_for_every_particle(
+        small_bin):
+    src = dem.SoilSource(small_bin.path)
+    r = dem.tool_pass(src, dem.plate(0.008, 0.02, 45), speed=1.5, depth=0.008, travel=0.09,
+                      window=(0.025, 0.03), duration=5e-3)
+    n = r.particles_series
+    half = len(n) // 2
+    # the window moves with the tool: what it holds does not grow with travel (10 %: one slab
+    # more or less, slabs differ in count by the packing's fluctuation)
+    assert n[half:].max() <= 1.1 * n[:half].max()
+    assert r.max_particles < 0.75 * r.inserted  # far fewer than the soil laid out
+    # every particle is accounted for: inserted = present + removed behind + dropped at seams
+    assert r.final_particles == r.inserted - r.removed - r.dropped
+    assert r.removed > 0
+    # dropped: where the small source (13 mm of interior) wraps, and the first front's slump
+    # in the first outer step (it was cut from a bed, so not at rest): 2.7 % measured with
+    # 5 ms steps; a front left awake slumps at every step and loses ~13 % (measured), so 5 %
+    # tells them apart.  (With 1 ms steps each wrap falls between slabs and 8.5 % is dropped
+    # from this tiny source, nearly all at its seams.)
+    assert r.dropped <= 0.05 * r.inserted
+    assert r.test_rows >= 3 and np.all(np.isfinite(r.draft_series))
+    assert r.draft > 0  # the soil resists the plate
+
+
+# ---- static angle test ---------------------------------------------------------------------
+def _cone(alpha_deg, radius, n=4000, seed=3):
+    # small spheres on the surface of a cone of base radius `radius` and slope alpha (uniform
+    # per area): its silhouette from any side is a triangle with that slope
+    rng = np.random.default_rng(seed)
+    h = radius * math.tan(math.radians(alpha_deg))
+    rho = radius * np.sqrt(rng.random(n))
+    th = 2 * math.pi * rng.random(n)
+    p = np.column_stack([rho * np.cos(th), rho * np.sin(th), h * (1 - rho / radius)])
+    return p, np.full(n, 1e-5)
+
+
+@pytest.mark.parametrize("alpha", [25.0, 35.69, 45.0])
+def test_pile_angle_of_a_cone_is_its_slope(alpha):
+    x, r = _cone(alpha, 0.04)
+    mean, std, views, sides = dem.pile_angle(x, r, centre=(0, 0), bins=1e-3)
+    assert views.shape == (6,) and sides.shape == (6, 2)
+    # the highest of 4000 surface points in each 1 mm bin lies a little inside the true
+    # silhouette (no point exactly on it): -0.1 deg measured, so 0.3 deg
+    assert mean == pytest.approx(alpha, abs=0.3)
+    assert std < 0.3
+
+
+def test_pile_angle_refuses_a_flat_layer():
+    # spheres rolled away into one layer: no slope to measure, an error rather than NaN
+    g = np.arange(-10, 11) * 2e-3
+    xy = np.array(np.meshgrid(g, g)).reshape(2, -1).T
+    x = np.column_stack([xy, np.full(len(xy), 1e-3)])
+    with pytest.raises(pywear.RangeError, match="no pile"):
+        dem.pile_angle(x, np.full(len(x), 1e-3))
+
+
+def test_pipe_faces_sit_at_the_inner_radius():
+    nodes, tris = dem.pipe(0.046, 0.105, segments=24)
+    mid = nodes[tris].mean(axis=1)  # face centroids: inner radius D/2 at every face
+    # a face's centroid is at the apothem only on the face's midline: the two triangles of a
+    # face average their 3 nodes, off the midline by 1/6 of a side: within 2 % of R
+    rr = np.hypot(mid[:, 0], mid[:, 1])
+    assert np.all(np.abs(rr - 0.023) < 0.02 * 0.023)
+    assert nodes[:, 2].max() == 0.105 and nodes[:, 2].min() == 0.0
+
+
+@needs_dem
+def test_static_angle_reduced():
+    # Reduced seed-001 static angle test: a 20 mm x 30 mm pipe (seed: 46 x 105 mm) lifted at
+    # 0.1 m/s (seed: 0.01 m/s), ~290 spheres, ~6 s of CPU.  The seed measured 35.69 deg (std
+    # 1.16 over six views).  This pile is 7 diameters across, so each silhouette edge is a few
+    # spheres: the view-to-view std is 3-7 deg, and five runs (seeds 1-3 here, two more with
+    # a looser fill) gave 33.9, 34.5, 40.6, 38.7, 40.8 deg: 37.7 +- 3.1 (std over runs).  The
+    # band of +-7 deg around the seed's value is 2.3 of those stds.  Wrong physics fails it:
+    # without rolling friction the spheres roll away and no pile is left (pile_angle raises).
+    a = dem.static_angle(diameter=0.02, height=0.03, lift_speed=0.1, seed=1,
+                         insert_fraction=0.3)
+    assert a.count == a.fill_count  # nothing left the domain
+    assert a.angle == pytest.approx(35.69, abs=7.0)
+    assert np.all(np.isfinite(a.views))
