@@ -59,6 +59,7 @@ from .particles import Particles  # noqa: E402
 from .surface import Surface  # noqa: E402
 from .scene import Effect, Scene, Series  # noqa: E402
 from . import dem  # noqa: E402
+from . import geometry  # noqa: E402
 from . import quench  # noqa: E402
 from . import wear  # noqa: E402
 from . import registry, scenefile  # noqa: E402

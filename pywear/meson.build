@@ -12,6 +12,7 @@ pywear_py_files = [
   'dem.py',
   'errors.py',
   'field.py',
+  'geometry.py',
   'materials.py',
   'mesh.py',
   'particles.py',

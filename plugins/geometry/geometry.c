@@ -1,0 +1,356 @@
+/* geometry: at setup, build a tool (the seed-000 chisel point, the seed-001 sweep with or without
+ * ribs, or a user's STL/OBJ/PLY file), check its surface, tetrahedralise it with the remesh
+ * plugin's Mesh_3 library (features protected, seeded) and make it the scene's mesh, with named
+ * boundary regions and an element field 'carbide' (1 in the sintered-carbide tip).  See
+ * docs/geometry.md.  CGAL lives in cgal_geometry.cpp and the remesh library; this file is C. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "geometry.h"
+#include "wear/plugin.h"
+
+static const WearParamSpec params[] = {
+  {"shape", WEAR_PARAM_STRING, "", 0, "chisel", 0, 0, 0, 0, "chisel|sweep|file",
+   "the tool: the chisel point (seed 000), the sweep (seed 001, ribbed or not) or a file"},
+  /* chisel point (docs/geometry.md: a narrow no-till point; the seed gives no dimensions) */
+  {"length", WEAR_PARAM_REAL, "m", 0.25, NULL, 0.05, 1, 0, 0, NULL, "chisel: overall length"},
+  {"width", WEAR_PARAM_REAL, "m", 0.05, NULL, 0.01, 0.3, 0, 0, NULL, "chisel: width of the shank part"},
+  {"thickness", WEAR_PARAM_REAL, "m", 0.012, NULL, 0.002, 0.05, 0, 0, NULL, "chisel: plate thickness"},
+  {"nose_length", WEAR_PARAM_REAL, "m", 0.04, NULL, 0.005, 0.3, 0, 0, NULL,
+   "chisel: length of the tapered nose"},
+  {"nose_width", WEAR_PARAM_REAL, "m", 0.03, NULL, 0.005, 0.3, 0, 0, NULL,
+   "chisel: width at the front end"},
+  {"tip_length", WEAR_PARAM_REAL, "m", 0.025, NULL, 0.002, 0.3, 0, 0, NULL,
+   "chisel: length of the sintered-carbide tip (whole thickness, from the front end)"},
+  {"hole_diameter", WEAR_PARAM_REAL, "m", 0.013, NULL, 0.002, 0.1, 0, 0, NULL,
+   "chisel: bolt-hole diameter (M12 plough bolt)"},
+  {"hole_x", WEAR_PARAM_REAL, "m", 0.05, NULL, 0.005, 1, 0, 0, NULL,
+   "chisel: first bolt hole's centre from the back end"},
+  {"hole_pitch", WEAR_PARAM_REAL, "m", 0.07, NULL, 0.005, 1, 0, 0, NULL,
+   "chisel: distance between the two bolt holes"},
+  {"hole_sides", WEAR_PARAM_INT, "1", 16, NULL, 8, 64, 0, 0, NULL,
+   "chisel: sides of the polygon that approximates each hole (a multiple of 8)"},
+  /* sweep (seed 001 gives the ribs, not the sweep: docs/geometry.md) */
+  {"span", WEAR_PARAM_REAL, "m", 0.25, NULL, 0.05, 1, 0, 0, NULL, "sweep: width tip to tip"},
+  {"wing_angle", WEAR_PARAM_REAL, "deg", 35, NULL, 15, 75, 0, 0, NULL,
+   "sweep: angle between each cutting edge and the direction of travel"},
+  {"chord", WEAR_PARAM_REAL, "m", 0.08, NULL, 0.01, 0.3, 0, 0, NULL,
+   "sweep: wing depth measured along the direction of travel"},
+  {"sweep_thickness", WEAR_PARAM_REAL, "m", 0.006, NULL, 0.002, 0.05, 0, 0, NULL,
+   "sweep: plate thickness"},
+  {"neck_length", WEAR_PARAM_REAL, "m", 0.06, NULL, 0.005, 0.5, 0, 0, NULL,
+   "sweep: length of the shank neck behind the wings' junction"},
+  {"ribbed", WEAR_PARAM_BOOL, "", 0, NULL, 0, 1, 0, 0, NULL,
+   "sweep: 1 the bionic ribbed sweep (BRS), 0 the conventional sweep (CS)"},
+  {"phi", WEAR_PARAM_REAL, "m", 0.00888, NULL, 0.005, 0.015, 0, 0, NULL,
+   "sweep: rib width (seed 001 range 5-15 mm; default its optimum 8.88 mm)"},
+  {"h", WEAR_PARAM_REAL, "m", 0.00105, NULL, 0.0005, 0.002, 0, 0, NULL,
+   "sweep: rib height above the wing (0.5-2 mm; optimum 1.05 mm)"},
+  {"theta", WEAR_PARAM_REAL, "deg", 34.46, NULL, 0, 90, 0, 0, NULL,
+   "sweep: rib angle to the direction of travel, towards the wing tip (0-90; optimum 34.46)"},
+  {"lam", WEAR_PARAM_REAL, "m", 0.00301, NULL, 0.001, 0.01, 0, 0, NULL,
+   "sweep: gap between neighbouring ribs (1-10 mm; optimum 3.01 mm)"},
+  {"rib_margin", WEAR_PARAM_REAL, "m", 0.003, NULL, 0.0005, 0.02, 0, 0, NULL,
+   "sweep: ribs stop this far from the wing's edges"},
+  /* file */
+  {"path", WEAR_PARAM_STRING, "", 0, "", 0, 0, 0, 0, NULL,
+   "file: STL (ASCII or binary), OBJ, PLY or OFF surface of the tool"},
+  {"scale", WEAR_PARAM_REAL, "m", 1, NULL, 0, 1e3, 1, 0, NULL,
+   "file: metres per file unit (0.001 for a file in mm)"},
+  {"weld", WEAR_PARAM_REAL, "m", 0, NULL, 0, 1, 0, 0, NULL,
+   "file: points closer than this are merged (gap repair); 0: 1e-6 of the bounding-box "
+   "diagonal"},
+  /* meshing */
+  {"target_edge", WEAR_PARAM_REAL, "m", 0.004, NULL, 0, 1, 1, 0, NULL,
+   "Mesh_3 size: feature edges, boundary facets and tets"},
+  {"tetrahedralise", WEAR_PARAM_BOOL, "", 1, NULL, 0, 1, 0, 0, NULL,
+   "1: tetrahedralise and set the scene mesh; 0: only build and check the surface and publish "
+   "it as the scene surface named by 'surface'"},
+  {"surface", WEAR_PARAM_STRING, "", 0, "tool", 0, 0, 0, 0, NULL,
+   "name of the surface published when tetrahedralise = false"},
+  {"seed", WEAR_PARAM_INT, "1", 0, NULL, 0, 4294967295.0, 0, 0, NULL,
+   "seed of the mesher's random generator (same input and seed: same mesh)"},
+  {"series", WEAR_PARAM_STRING, "", 0, "geometry", 0, 0, 0, 0, NULL,
+   "time series receiving one row: sizes, volumes, quality"},
+};
+
+static const char *const provides[] = {"carbide", NULL};
+
+#define MSG 768
+
+/* The remesh library's Mesh_3 unit frees its arrays with this (remesh.h); remesh.so defines
+ * its own copy, this module is loaded RTLD_LOCAL beside it. */
+void remesh_surf_free(RemeshSurf *s) {
+  if (!s)
+    return;
+  free(s->xyz);
+  free(s->tris);
+  free(s->region);
+  memset(s, 0, sizeof *s);
+}
+
+static double now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* Largest circumradius / shortest edge over the tets (sqrt(6)/4 ~ 0.612 for a regular one). */
+static double max_radius_edge(const double *xyz, int64_t ntets, const int64_t *tets) {
+  double worst = 0;
+  for (int64_t t = 0; t < ntets; t++) {
+    const double *p0 = xyz + 3 * tets[4 * t];
+    double a[3][3], lmin2 = INFINITY;
+    for (int k = 0; k < 3; k++)
+      for (int d = 0; d < 3; d++)
+        a[k][d] = xyz[3 * tets[4 * t + k + 1] + d] - p0[d];
+    for (int i = 0; i < 4; i++)
+      for (int j = i + 1; j < 4; j++) {
+        const double *p = xyz + 3 * tets[4 * t + i], *q = xyz + 3 * tets[4 * t + j];
+        double l2 = (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+                    (p[2] - q[2]) * (p[2] - q[2]);
+        lmin2 = fmin(lmin2, l2);
+      }
+    /* circumcentre relative to p0: solve 2 a c = |a_k|^2 by Cramer's rule */
+    double n[3], det, c[3];
+    for (int k = 0; k < 3; k++)
+      n[k] = a[k][0] * a[k][0] + a[k][1] * a[k][1] + a[k][2] * a[k][2];
+    double bc[3] = {a[1][1] * a[2][2] - a[1][2] * a[2][1], a[1][2] * a[2][0] - a[1][0] * a[2][2],
+                    a[1][0] * a[2][1] - a[1][1] * a[2][0]};
+    double ca[3] = {a[2][1] * a[0][2] - a[2][2] * a[0][1], a[2][2] * a[0][0] - a[2][0] * a[0][2],
+                    a[2][0] * a[0][1] - a[2][1] * a[0][0]};
+    double ab[3] = {a[0][1] * a[1][2] - a[0][2] * a[1][1], a[0][2] * a[1][0] - a[0][0] * a[1][2],
+                    a[0][0] * a[1][1] - a[0][1] * a[1][0]};
+    det = a[0][0] * bc[0] + a[0][1] * bc[1] + a[0][2] * bc[2];
+    for (int d = 0; d < 3; d++)
+      c[d] = (n[0] * bc[d] + n[1] * ca[d] + n[2] * ab[d]) / (2 * det);
+    double re = det != 0 && lmin2 > 0 ? sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]) /
+                                            sqrt(lmin2)
+                                      : INFINITY;
+    worst = fmax(worst, re);
+  }
+  return worst;
+}
+
+static int build(WearEffect *e, GeoTool *tool, char *msg) {
+  const char *shape = wear_effect_string(e, "shape");
+  int rc;
+  if (strcmp(shape, "chisel") == 0) {
+    GeoChiselDims d = {wear_effect_real(e, "length"),        wear_effect_real(e, "width"),
+                       wear_effect_real(e, "thickness"),     wear_effect_real(e, "nose_length"),
+                       wear_effect_real(e, "nose_width"),    wear_effect_real(e, "tip_length"),
+                       wear_effect_real(e, "hole_diameter"), wear_effect_real(e, "hole_x"),
+                       wear_effect_real(e, "hole_pitch"),    (int)wear_effect_int(e, "hole_sides")};
+    rc = geo_build_chisel(&d, tool, msg, MSG);
+    return rc ? wear_effect_error(e, rc, "chisel: %s", msg) : 0;
+  }
+  if (strcmp(shape, "sweep") == 0) {
+    GeoSweepDims d = {wear_effect_real(e, "span"),       wear_effect_real(e, "wing_angle"),
+                      wear_effect_real(e, "chord"),      wear_effect_real(e, "sweep_thickness"),
+                      wear_effect_real(e, "neck_length"), wear_effect_bool(e, "ribbed"),
+                      wear_effect_real(e, "phi"),        wear_effect_real(e, "h"),
+                      wear_effect_real(e, "theta"),      wear_effect_real(e, "lam"),
+                      wear_effect_real(e, "rib_margin")};
+    RemeshSurf ribs;
+    rc = geo_build_sweep(&d, tool, &ribs, msg, MSG);
+    if (rc)
+      return wear_effect_error(e, rc, "sweep: %s", msg);
+    if (d.ribbed) {
+      RemeshSurf united;
+      rc = geo_cgal_union(&tool->surf, &ribs, &united, msg, MSG);
+      remesh_surf_free(&ribs);
+      if (rc)
+        return wear_effect_error(e, rc,
+                                 "sweep (phi = %g m, h = %g m, theta = %g deg, lam = %g m): "
+                                 "%s", d.phi, d.h, d.theta_deg, d.lam, msg);
+      remesh_surf_free(&tool->surf);
+      tool->surf = united;
+    }
+    return 0;
+  }
+  /* file */
+  const char *path = wear_effect_string(e, "path");
+  if (!path[0])
+    return wear_effect_error(e, WEAR_ERR_ARGUMENT,
+                             "shape = 'file' needs 'path' (an STL, OBJ, PLY or OFF file)");
+  GeoImportReport rep;
+  rc = geo_cgal_read(path, wear_effect_real(e, "scale"), wear_effect_real(e, "weld"),
+                     &tool->surf, &rep, msg, MSG);
+  if (rc)
+    return wear_effect_error(e, rc, "%s", msg);
+  tool->nregions = 1;
+  snprintf(tool->names[0], GEO_NAME, "surface");
+  tool->volume = NAN;
+  tool->carbide_x = INFINITY;
+  wear_effect_log(e, WEAR_LOG_INFO,
+                  "read '%s': %lld points, %lld faces; %lld points welded (within %.3g m), "
+                  "%lld faces dropped, %lld edges stitched%s",
+                  path, (long long)rep.npoints_in, (long long)rep.npolygons_in,
+                  (long long)rep.nwelded, rep.weld, (long long)rep.nremoved,
+                  (long long)rep.nstitched, rep.reversed ? ", turned outward" : "");
+  return 0;
+}
+
+static int geometry_setup(WearEffect *e, void *state, WearScene *scene) {
+  (void)state;
+  if (wear_effect_restarting(e))
+    return WEAR_OK; /* the mesh and the carbide field come back from the checkpoint */
+  char msg[MSG];
+  const double t0 = now();
+  GeoTool tool;
+  memset(&tool, 0, sizeof tool);
+  int rc = build(e, &tool, msg);
+  if (rc)
+    return rc;
+  double *nxyz = NULL;
+  int64_t *ntets = NULL;
+  RemeshSurf bnd;
+  memset(&bnd, 0, sizeof bnd);
+  WearMesh *nm = NULL;
+  /* the surface must be closed, manifold, without self-intersection or zero-area triangle */
+  GeoCheck chk;
+  if ((rc = geo_cgal_check(&tool.surf, &chk, msg, MSG))) {
+    rc = wear_effect_error(e, rc, "surface check: %s", msg);
+    goto out;
+  }
+  if (chk.nborder_edges || chk.nnonmanifold || chk.nself || chk.ndegenerate) {
+    rc = wear_effect_error(e, WEAR_ERR_MESH,
+                           "the %s surface is not a valid solid: %lld open edges, %lld "
+                           "non-manifold edges, %lld intersecting triangle pairs (first near "
+                           "(%.6g, %.6g, %.6g) m), %lld degenerate triangles",
+                           wear_effect_string(e, "shape"), (long long)chk.nborder_edges,
+                           (long long)chk.nnonmanifold, (long long)chk.nself, chk.self_where[0],
+                           chk.self_where[1], chk.self_where[2], (long long)chk.ndegenerate);
+    goto out;
+  }
+  const double vol_surf = geo_surf_volume(&tool.surf);
+  if (!(vol_surf > 0)) {
+    rc = wear_effect_error(e, WEAR_ERR_MESH,
+                           "the surface encloses volume %g m^3: its triangles face inward",
+                           vol_surf);
+    goto out;
+  }
+  const double t_surf = now() - t0;
+  if (!wear_effect_bool(e, "tetrahedralise")) {
+    WearSurface *ws;
+    rc = wear_scene_add_surface(scene, wear_effect_string(e, "surface"), tool.surf.nv,
+                                tool.surf.xyz, tool.surf.nt, tool.surf.tris, tool.surf.region,
+                                &ws);
+    if (rc == WEAR_OK) {
+      /* the closed-form area of each region, for the caller to compare with the surface's */
+      char cols[512];
+      double row[5 + GEO_MAX_REGIONS] = {(double)tool.surf.nt, tool.volume, vol_surf,
+                                         (double)tool.nribs, t_surf};
+      int nc = snprintf(cols, sizeof cols, "triangles[1],volume_exact[m^3],volume_surface[m^3],"
+                        "ribs[1],surface_time[s]");
+      for (int r = 0; r < tool.nregions; r++) {
+        nc += snprintf(cols + nc, sizeof cols - (size_t)nc, ",area_%s[m^2]", tool.names[r]);
+        row[5 + r] = tool.area[r];
+      }
+      rc = wear_scene_series_append(scene, wear_effect_string(e, "series"), cols,
+                                    5 + tool.nregions, row);
+    }
+    goto out;
+  }
+  const double target = wear_effect_real(e, "target_edge");
+  /* the remesh plugin's defaults (docs/remesh.md): facets no coarser than the target, 25 deg
+   * facet angles, radius-edge 3, sliver perturbation and exudation */
+  RemeshVolOptions vo = {target, target, target / 10, 25, target, 3, 30, 5, 1, 1,
+                         (uint32_t)wear_effect_int(e, "seed")};
+  int64_t nn = 0, nt = 0;
+  rc = cgal_tetrahedralise(&tool.surf, &vo, &nn, &nxyz, &nt, &ntets, &bnd, msg, MSG);
+  if (rc == WEAR_ERR_MESH) {
+    /* Mesh_3 5.5's protection can fail with many corners close together; as in remesh.c,
+     * retry with corners only where feature curves meet */
+    wear_effect_log(e, WEAR_LOG_WARNING, "Mesh_3 failed keeping every corner (%s); retrying "
+                    "with corners only where curves meet", msg);
+    vo.corner_angle = 180;
+    rc = cgal_tetrahedralise(&tool.surf, &vo, &nn, &nxyz, &nt, &ntets, &bnd, msg, MSG);
+  }
+  if (rc) {
+    rc = wear_effect_error(e, rc, "tetrahedralising the %s (target_edge = %g m): %s",
+                           wear_effect_string(e, "shape"), target, msg);
+    goto out;
+  }
+  WearCtx *ctx = wear_effect_ctx(e);
+  if ((rc = wear_mesh_create(ctx, &nm)))
+    goto out;
+  for (int r = 0; r < tool.nregions; r++) {
+    int32_t id;
+    if ((rc = wear_mesh_add_region(nm, tool.names[r], &id)))
+      goto out;
+  }
+  if ((rc = wear_mesh_set_nodes(nm, nn, nxyz)) || (rc = wear_mesh_set_tets(nm, nt, 4, ntets)) ||
+      (rc = wear_mesh_set_boundary(nm, bnd.nt, bnd.tris, bnd.region)))
+    goto out;
+  WearMeshQuality q;
+  double vol_mesh = 0;
+  if ((rc = wear_mesh_quality(nm, &q)) || (rc = wear_mesh_volume(nm, &vol_mesh)))
+    goto out;
+  const double re = max_radius_edge(nxyz, nt, ntets);
+  if (wear_scene_mesh(scene))
+    wear_effect_log(e, WEAR_LOG_WARNING, "the scene's mesh is replaced by the built %s",
+                    wear_effect_string(e, "shape"));
+  if ((rc = wear_scene_set_mesh(scene, &nm)))
+    goto out;
+  /* carbide: tets whose centroid lies in the tip (the interface is resolved to one element) */
+  WearField *f;
+  if ((rc = wear_scene_add_field(scene, "carbide", "1", WEAR_LOC_ELEMENT, 1, NULL, &f)))
+    goto out;
+  double *cd = wear_field_data(f), vol_carbide = 0;
+  for (int64_t t = 0; t < nt; t++) {
+    const int64_t *c = ntets + 4 * t;
+    double cx = 0.25 * (nxyz[3 * c[0]] + nxyz[3 * c[1]] + nxyz[3 * c[2]] + nxyz[3 * c[3]]);
+    cd[t] = cx >= tool.carbide_x ? 1.0 : 0.0;
+    if (cd[t] > 0) {
+      double a[3][3];
+      for (int k = 0; k < 3; k++)
+        for (int dd = 0; dd < 3; dd++)
+          a[k][dd] = nxyz[3 * c[k + 1] + dd] - nxyz[3 * c[0] + dd];
+      vol_carbide += (a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
+                      a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+                      a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0])) / 6;
+    }
+  }
+  const double t_all = now() - t0;
+  double row[12] = {(double)nn, (double)nt, target, tool.volume, vol_surf, vol_mesh,
+                    tool.carbide_volume, vol_carbide, q.min_dihedral_deg, re,
+                    (double)tool.nribs, t_all};
+  rc = wear_scene_series_append(scene, wear_effect_string(e, "series"),
+                                "nodes[1],tets[1],target_edge[m],volume_exact[m^3],"
+                                "volume_surface[m^3],volume_mesh[m^3],carbide_exact[m^3],"
+                                "carbide_mesh[m^3],min_dihedral[deg],max_radius_edge[1],"
+                                "ribs[1],time[s]",
+                                12, row);
+  wear_effect_log(e, WEAR_LOG_INFO,
+                  "%s: %lld nodes, %lld tets (target %.3g m), volume %.6g m^3 (exact %.6g), "
+                  "min dihedral %.1f deg, max radius-edge %.2f, %.2f s",
+                  wear_effect_string(e, "shape"), (long long)nn, (long long)nt, target,
+                  vol_mesh, tool.volume, q.min_dihedral_deg, re, t_all);
+out:
+  geo_tool_free(&tool);
+  remesh_surf_free(&bnd);
+  free(nxyz);
+  free(ntets);
+  wear_mesh_destroy(&nm);
+  return rc;
+}
+
+static const WearPluginDescriptor descriptor = {
+  .abi_version = WEAR_PLUGIN_ABI,
+  .name = "geometry",
+  .version = "0.1.0",
+  .license = "GPL-3.0-or-later",
+  .summary = "build the tool (chisel point, sweep with ribs, or a file) and tetrahedralise it "
+             "(CGAL)",
+  .provides = provides,
+  .clock = WEAR_CLOCK_ONCE,
+  .params = params,
+  .nparams = sizeof params / sizeof params[0],
+  .setup = geometry_setup,
+};
+
+const WearPluginDescriptor *wear_plugin_descriptor(void) { return &descriptor; }
