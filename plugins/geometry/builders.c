@@ -9,7 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "geometry.h"
+#include "builders.h"
 
 #define PI 3.14159265358979323846
 #define CELL_MAX 72
@@ -413,6 +413,7 @@ int geo_build_chisel(const GeoChiselDims *d, GeoTool *tool, char *msg, size_t le
   tool->volume = T * (a_rect + a_bt + a_tip - 2 * a_hole);
   tool->carbide_volume = T * a_tip;
   tool->carbide_x = xt;
+  tool->feature_gap = fmin(fmin(T, W / 2 - r), fmin(Lt, Ln - Lt));
   tool->area[CH_TIP] = 2 * a_tip + T * (Wn + 2 * s_tip);
   tool->area[CH_BODY] = 2 * (a_rect + a_bt - 2 * a_hole) + T * (W + 2 * xn + 2 * s_bt);
   tool->area[CH_MOUNT] = 2 * N * 2 * r * sin(PI / N) * T;
@@ -627,6 +628,7 @@ int geo_build_sweep(const GeoSweepDims *d, GeoTool *tool, RemeshSurf *ribsurf, c
   static const char *const names[] = {"wing", "edge", "shank", "rib"};
   set_names(tool, names, d->ribbed ? 4 : 3);
   tool->nribs = nribs;
+  tool->feature_gap = d->ribbed ? fmin(T, fmin(d->h, fmin(d->lam, d->margin))) : T;
   const double a_neck = n * n * k, edge_len = hypot(Lx, B / 2);
   const double trail = hypot(Lx - n, B / 2 - n * k);
   tool->volume = T * (c * B + a_neck) + d->h * rib_area;

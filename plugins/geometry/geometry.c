@@ -9,6 +9,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "builders.h"
 #include "geometry.h"
 #include "wear/plugin.h"
 
@@ -66,6 +67,15 @@ static const WearParamSpec params[] = {
   /* meshing */
   {"target_edge", WEAR_PARAM_REAL, "m", 0.004, NULL, 0, 1, 1, 0, NULL,
    "Mesh_3 size: feature edges, boundary facets and tets"},
+  {"edge_size", WEAR_PARAM_REAL, "m", 0, NULL, 0, 1, 0, 0, NULL,
+   "Mesh_3 size along the protected feature curves; 0: the smaller of target_edge and half "
+   "the closest gap between two feature curves (plate thickness, rib height and interval)"},
+  {"facet_distance", WEAR_PARAM_REAL, "m", 0, NULL, 0, 1, 0, 0, NULL,
+   "Mesh_3 bound on the distance of boundary facets to the surface; 0: target_edge / 10"},
+  {"perturb", WEAR_PARAM_BOOL, "", 1, NULL, 0, 1, 0, 0, NULL,
+   "Mesh_3 sliver perturbation (no time limit, so the result does not depend on the machine; "
+   "most of the meshing time of a sweep)"},
+  {"exude", WEAR_PARAM_BOOL, "", 1, NULL, 0, 1, 0, 0, NULL, "Mesh_3 sliver exudation"},
   {"tetrahedralise", WEAR_PARAM_BOOL, "", 1, NULL, 0, 1, 0, 0, NULL,
    "1: tetrahedralise and set the scene mesh; 0: only build and check the surface and publish "
    "it as the scene surface named by 'surface'"},
@@ -185,6 +195,7 @@ static int build(WearEffect *e, GeoTool *tool, char *msg) {
   snprintf(tool->names[0], GEO_NAME, "surface");
   tool->volume = NAN;
   tool->carbide_x = INFINITY;
+  tool->feature_gap = INFINITY; /* unknown: the feature curves are sampled at target_edge */
   wear_effect_log(e, WEAR_LOG_INFO,
                   "read '%s': %lld points, %lld faces; %lld points welded (within %.3g m), "
                   "%lld faces dropped, %lld edges stitched%s",
@@ -258,7 +269,13 @@ static int geometry_setup(WearEffect *e, void *state, WearScene *scene) {
   const double target = wear_effect_real(e, "target_edge");
   /* the remesh plugin's defaults (docs/remesh.md): facets no coarser than the target, 25 deg
    * facet angles, radius-edge 3, sliver perturbation and exudation */
-  RemeshVolOptions vo = {target, target, target / 10, 25, target, 3, 30, 5, 1, 1,
+  double edge = wear_effect_real(e, "edge_size");
+  if (edge == 0)
+    edge = fmin(target, 0.5 * tool.feature_gap); /* balls on two curves gap apart stay apart */
+  const double fd = wear_effect_real(e, "facet_distance") > 0 ? wear_effect_real(e, "facet_distance")
+                                                              : target / 10;
+  RemeshVolOptions vo = {edge, target, fd, 25, target, 3, 30, 5,
+                         wear_effect_bool(e, "perturb"), wear_effect_bool(e, "exude"),
                          (uint32_t)wear_effect_int(e, "seed")};
   int64_t nn = 0, nt = 0;
   rc = cgal_tetrahedralise(&tool.surf, &vo, &nn, &nxyz, &nt, &ntets, &bnd, msg, MSG);
