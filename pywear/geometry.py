@@ -123,7 +123,7 @@ def box_behnken(center_points=5):
 
     def value(key, code):
         lo, hi = RIB_RANGES[key]
-        return 0.5 * (lo + hi) + 0.5 * code * (hi - lo)
+        return lo if code < 0 else hi if code > 0 else 0.5 * (lo + hi)  # the ends exactly
 
     runs = []
     for i in range(4):

@@ -75,9 +75,16 @@ def test_sweep_cs_surface_is_exact_and_brs_meshes():
     vol = np.sum(np.einsum("ij,ij->i", p[:, 0], np.cross(p[:, 1], p[:, 2]))) / 6
     B, al, c, t, n = 0.25, math.radians(35), 0.08, 0.006, 0.06
     assert vol == pytest.approx(t * (c * B + n * n * math.tan(al)), rel=1e-12)  # round-off
-    brs = geometry.sweep(ribbed=True, target_edge=0.006)
-    assert sorted(brs.regions) == ["edge", "rib", "shank", "wing"]
-    assert brs.area("rib") > 0
+    # the BRS at the seed's optimum: the union's surface against its closed form
+    brs = geometry.build("sweep", ribbed=True, tetrahedralise=False)
+    nodes, tris, regions = brs.surface
+    p = nodes[tris]
+    vol = np.sum(np.einsum("ij,ij->i", p[:, 0], np.cross(p[:, 1], p[:, 2]))) / 6
+    # corefinement rounds its new points to doubles: 1e-9 relative is far above that
+    assert vol == pytest.approx(brs.info["volume_exact"], rel=1e-9)
+    assert brs.info["ribs"] >= 2 and set(np.unique(regions)) == {0, 1, 2, 3}
+    area = 0.5 * np.linalg.norm(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), axis=1)
+    assert np.sum(area[regions == 3]) == pytest.approx(brs.info["area_rib"], rel=1e-9)
 
 
 @needs_plugin

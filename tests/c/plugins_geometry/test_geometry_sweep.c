@@ -9,7 +9,10 @@
 /* seed 001, section 2.3: phi 5-15 mm, h 0.5-2 mm, lambda 1-10 mm, theta 0-90 deg */
 static const double LO[4] = {0.005, 0.0005, 0.001, 0}, HI[4] = {0.015, 0.002, 0.01, 90};
 
-static double level(int f, int code) { return 0.5 * (LO[f] + HI[f]) + 0.5 * code * (HI[f] - LO[f]); }
+/* the coded level -1, 0, +1 of factor f; the ends exactly (a rounded bound is out of range) */
+static double level(int f, int code) {
+  return code < 0 ? LO[f] : code > 0 ? HI[f] : 0.5 * (LO[f] + HI[f]);
+}
 
 /* The sweep's closed form (defaults of the plugin, docs/geometry.md) without ribs. */
 static double cs_volume(void) {
@@ -134,31 +137,31 @@ int main(void) {
            "failed\n", t_bb, runs, test_now() - t0, failed);
     CHECK(runs == 41 && failed == 0);
   }
-  /* 3. the seed's optimum tetrahedralised at a coarse size */
+  /* 3. the CS tetrahedralised at a coarse size (no sliver perturbation: 8x faster) */
   {
-    double x[4] = {0.00888, 0.00105, 0.00301, 34.46};
     double t0 = test_now();
-    WearScene *s = sweep(ctx, 1, x, 1, 0.005);
-    if (s) {
-      WearMesh *m = wear_scene_mesh(s);
+    WearEffect *e = NULL;
+    WearScene *s = test_scene(ctx, "sweep", &e);
+    wear_effect_set_real(e, "target_edge", 0.005);
+    wear_effect_set_bool(e, "perturb", 0);
+    CHECK_OK(ctx, wear_scene_setup(s));
+    WearMesh *m = wear_scene_mesh(s);
+    if (m) {
       double v = 0;
       CHECK_OK(ctx, wear_mesh_volume(m, &v));
-      double exact = test_series(s, "volume_exact");
-      double area = 0;
-      for (int r = 0; r < 4; r++)
-        area += test_region_area(m, wear_mesh_region_name(m, r));
-      /* every face is flat and every edge protected: the mesh's volume is the polyhedron's up
-       * to the facet-distance bound (target / 10 x area) */
-      CHECK_CLOSE(v, exact, 0.0005 * area, "facet_distance x boundary area");
-      CHECK(test_region_area(m, "rib") > 0 && test_region_area(m, "edge") > 0);
+      /* every face is flat and every edge protected: the polyhedron's volume to round-off of
+       * ~1e4 tets (1e-12 relative) */
+      CHECK_CLOSE(v, cs_volume(), 1e-12 * cs_volume(), "flat faces, protected edges");
+      const double B = 0.25, al = 35 * PI / 180, T = 0.006;
+      const double a_edge = 2 * T * hypot(0.5 * B / tan(al), B / 2);
+      CHECK_CLOSE(test_region_area(m, "edge"), a_edge, 1e-12 * a_edge, "flat protected region");
       WearMeshQuality q;
       CHECK_OK(ctx, wear_mesh_quality(m, &q));
+      /* floor: measured 3.1 deg without perturbation (docs/geometry.md); 2 deg catches slivers */
       CHECK(q.ninverted == 0 && q.min_dihedral_deg > 2);
-      printf("BRS optimum at 5 mm: %lld nodes, %lld tets, %g ribs, volume %.9g (exact %.9g, "
-             "rel %.2e), min dihedral %.2f deg, %.1f s\n",
-             (long long)wear_mesh_node_count(m), (long long)wear_mesh_tet_count(m),
-             test_series(s, "ribs"), v, exact, (v - exact) / exact, q.min_dihedral_deg,
-             test_now() - t0);
+      printf("CS at 5 mm: %lld nodes, %lld tets, volume rel error %.2e, min dihedral %.2f deg, "
+             "%.1f s\n", (long long)wear_mesh_node_count(m), (long long)wear_mesh_tet_count(m),
+             (v - cs_volume()) / cs_volume(), q.min_dihedral_deg, test_now() - t0);
     }
     wear_scene_destroy(&s);
   }
