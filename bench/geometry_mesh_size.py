@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""What accuracy costs in the geometry plugin: for the chisel point, the conventional sweep and
-the seed-001 optimum ribbed sweep, the one knob target_edge against the element count, the
+"""What accuracy costs in the geometry plugin: for the chisel point and the conventional sweep,
+with and without Mesh_3's sliver perturbation, the knob target_edge against the element count, the
 meshing wall time (median of several runs), the volume error of the tet mesh against the
 polyhedron's closed form, the carbide volume error (chisel) and the element quality.  Writes
 docs/geometry_bench.csv and docs/geometry_bench.svg (plain SVG, standard library only).
@@ -24,9 +24,10 @@ import pywear
 from pywear import geometry
 
 CASES = {
-    "chisel": (dict(shape="chisel"), [0.012, 0.008, 0.006, 0.004, 0.003]),
-    "sweep_cs": (dict(shape="sweep"), [0.012, 0.008, 0.006, 0.004]),
-    "sweep_brs_optimum": (dict(shape="sweep", ribbed=True), [0.012, 0.008, 0.006, 0.004]),
+    "chisel": (dict(shape="chisel"), [0.012, 0.008, 0.006, 0.004]),
+    "chisel_no_perturb": (dict(shape="chisel", perturb=False), [0.012, 0.008, 0.006, 0.004]),
+    "sweep_cs": (dict(shape="sweep"), [0.012, 0.008, 0.006]),
+    "sweep_cs_no_perturb": (dict(shape="sweep", perturb=False), [0.012, 0.008, 0.006, 0.004]),
 }
 COLUMNS = ["case", "target_edge_m", "nodes", "tets", "time_median_s", "time_min_s",
            "surface_time_s", "volume_rel_error", "carbide_rel_error", "min_dihedral_deg",
@@ -80,7 +81,8 @@ def run(quick, repeat):
     return rows
 
 
-COLOURS = {"chisel": "#d62728", "sweep_cs": "#1f77b4", "sweep_brs_optimum": "#2ca02c"}
+COLOURS = {"chisel": "#d62728", "chisel_no_perturb": "#ff9896", "sweep_cs": "#1f77b4",
+           "sweep_cs_no_perturb": "#aec7e8"}
 
 
 def svg(rows, path):
