@@ -9,8 +9,10 @@ Every length is in metres and every angle in degrees, as in the plugin's paramet
     >>> m = pywear.geometry.chisel(target_edge=0.006)
     >>> sorted(m.regions)
     ['body', 'mount', 'tip']
-    >>> brs = pywear.geometry.sweep(ribbed=True, phi=0.00888, h=0.00105, theta=34.46,
-    ...                             lam=0.00301, target_edge=0.005)
+    >>> cs = pywear.geometry.sweep(ribbed=False, target_edge=0.006)
+    >>> brs = pywear.geometry.build("sweep", ribbed=True, tetrahedralise=False)  # the surface
+
+Tetrahedralising the ribbed sweep does not finish in minutes yet (docs/geometry.md).
 """
 
 import os

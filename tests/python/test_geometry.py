@@ -69,7 +69,7 @@ def test_chisel_is_deterministic():
 
 
 @needs_plugin
-def test_sweep_cs_surface_is_exact_and_brs_meshes():
+def test_sweep_cs_surface_and_brs_union_match_their_closed_forms():
     cs = geometry.build("sweep", tetrahedralise=False)
     nodes, tris, _ = cs.surface
     p = nodes[tris]
