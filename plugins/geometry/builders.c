@@ -428,36 +428,6 @@ oom:
 /* ---- the sweep ----------------------------------------------------------------------------- */
 enum { SW_WING = 0, SW_EDGE = 1, SW_SHANK = 2, SW_RIB = 3 };
 
-/* Clip convex polygon (x, y pairs, n points) by s . (p) <= c; returns the new count. */
-static int clip_half(const double *in, int n, const double s[2], double cval, double *out) {
-  int m = 0;
-  for (int k = 0; k < n; k++) {
-    const double *a = in + 2 * k, *b = in + 2 * ((k + 1) % n);
-    double fa = s[0] * a[0] + s[1] * a[1] - cval, fb = s[0] * b[0] + s[1] * b[1] - cval;
-    if (fa <= 0) {
-      out[2 * m] = a[0];
-      out[2 * m + 1] = a[1];
-      m++;
-    }
-    if ((fa < 0 && fb > 0) || (fa > 0 && fb < 0)) {
-      double u = fa / (fa - fb);
-      out[2 * m] = a[0] + u * (b[0] - a[0]);
-      out[2 * m + 1] = a[1] + u * (b[1] - a[1]);
-      m++;
-    }
-  }
-  return m;
-}
-
-static double poly_area(const double *p, int n) {
-  double a = 0;
-  for (int k = 0; k < n; k++) {
-    const double *u = p + 2 * k, *v = p + 2 * ((k + 1) % n);
-    a += u[0] * v[1] - u[1] * v[0];
-  }
-  return 0.5 * a;
-}
-
 /* The convex polygon (CCW) moved inward by m: each edge's line offset, consecutive lines
  * intersected. */
 static void inset(const double *p, int n, double m, double *out) {
@@ -476,7 +446,8 @@ static void inset(const double *p, int n, double m, double *out) {
 }
 
 /* Ribs on one wing: strips of width phi at angle theta to the direction of travel, pitch
- * phi + lam, centred on the wing, clipped to the wing inset by margin. */
+ * phi + lam, centred on the wing, each the longest rectangle of full width inside the wing
+ * inset by margin. */
 static int wing_ribs(const double *wing, int nw, double side, const GeoSweepDims *d,
                      double z0, double z1, Out *ribs, double *area_sum, double *perim_sum,
                      int *count) {
@@ -493,35 +464,48 @@ static int wing_ribs(const double *wing, int nw, double side, const GeoSweepDims
   }
   const double pitch = d->phi + d->lam, mid = 0.5 * (smin + smax);
   const int kmax = (int)ceil((smax - smin) / pitch) + 1;
-  const double merge = 0.25 * d->phi, min_area = 0.5 * d->phi * d->phi;
+  const double u[2] = {cos(th), side * sin(th)};
   for (int k = -kmax; k <= kmax; k++) {
-    double sc = mid + k * pitch;
-    double a[2 * 16], b[2 * 16], q[2 * 16];
-    const double vn[2] = {-v[0], -v[1]};
-    int n = clip_half(in, nw, v, sc + d->phi / 2, a);
-    n = clip_half(a, n, vn, -(sc - d->phi / 2), b);
-    if (n < 3)
-      continue;
-    /* drop vertices closer than merge to the last kept one (short edges where a strip passes
-     * near a corner): the hull of a subset stays convex and inside the wing */
-    int m = 0;
-    for (int i = 0; i < n; i++) {
-      if (m > 0 && hypot(b[2 * i] - q[2 * m - 2], b[2 * i + 1] - q[2 * m - 1]) < merge)
-        continue;
-      q[2 * m] = b[2 * i];
-      q[2 * m + 1] = b[2 * i + 1];
-      m++;
+    const double sc = mid + k * pitch;
+    /* a rectangle: the range of u over which both long sides (and so the whole width) lie in
+     * the inset wing.  Square ends keep every angle at 90 deg: a strip clipped by a wing edge
+     * it nearly parallels would end in a wedge of a fraction of a degree, which Mesh_3 cannot
+     * mesh. */
+    double tlo = -INFINITY, thi = INFINITY;
+    for (int side_k = -1; side_k <= 1; side_k += 2) {
+      const double o[2] = {(sc + side_k * d->phi / 2) * v[0], (sc + side_k * d->phi / 2) * v[1]};
+      for (int e = 0; e < nw; e++) {
+        const double *pa = in + 2 * e, *pb = in + 2 * ((e + 1) % nw);
+        const double dx = pb[0] - pa[0], dy = pb[1] - pa[1];
+        /* inside (left of a CCW edge): cross(d, o + t u - a) >= 0 */
+        const double c0 = dx * (o[1] - pa[1]) - dy * (o[0] - pa[0]);
+        const double c1 = dx * u[1] - dy * u[0];
+        if (fabs(c1) < 1e-15) {
+          if (c0 < 0)
+            tlo = INFINITY; /* parallel and outside */
+          continue;
+        }
+        const double t = -c0 / c1;
+        if (c1 > 0)
+          tlo = fmax(tlo, t);
+        else
+          thi = fmin(thi, t);
+      }
     }
-    while (m > 2 && hypot(q[0] - q[2 * m - 2], q[1] - q[2 * m - 1]) < merge)
-      m--;
-    if (m < 3)
-      continue;
-    double area = poly_area(q, m);
-    if (area < min_area)
-      continue; /* a sliver at a corner of the wing */
-    double per = 0;
-    for (int i = 0; i < m; i++)
-      per += hypot(q[2 * ((i + 1) % m)] - q[2 * i], q[2 * ((i + 1) % m) + 1] - q[2 * i + 1]);
+    const double len = thi - tlo;
+    if (!(len >= d->phi))
+      continue; /* shorter than wide: a stub at a corner of the wing */
+    double q[8];
+    const int m = 4;
+    const double sl = sc - d->phi / 2, sh = sc + d->phi / 2;
+    /* CCW: (tlo, sl), (thi, sl), (thi, sh), (tlo, sh) in the (u, v) frame, which is right
+     * handed (v = u turned by +90 deg) */
+    const double tt[4] = {tlo, thi, thi, tlo}, ss[4] = {sl, sl, sh, sh};
+    for (int i = 0; i < 4; i++) {
+      q[2 * i] = tt[i] * u[0] + ss[i] * v[0];
+      q[2 * i + 1] = tt[i] * u[1] + ss[i] * v[1];
+    }
+    const double area = d->phi * len, per = 2 * (d->phi + len);
     Plan P;
     memset(&P, 0, sizeof P);
     Cell *c = plan_cell(&P, SW_RIB);
