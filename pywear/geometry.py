@@ -12,7 +12,7 @@ Every length is in metres and every angle in degrees, as in the plugin's paramet
     >>> cs = pywear.geometry.sweep(ribbed=False, target_edge=0.006)
     >>> brs = pywear.geometry.build("sweep", ribbed=True, tetrahedralise=False)  # the surface
 
-Tetrahedralising the ribbed sweep does not finish in minutes yet (docs/geometry.md).
+Tetrahedralising the ribbed sweep takes minutes (151 s at 5 mm, 171k tets; docs/geometry.md).
 """
 
 import os
