@@ -61,6 +61,7 @@ void dem_hertz(const DemModel *m, const DemPair *pp, double delta, double rstar,
   ht[2] += vt[2] * dt_hist;
 
   const double st = 8.0 * pp->gstar * srd;
+  out->st = st;
   const double ct = TWO_SQRT_5_6 * pp->beta * sqrt(st * mstar);
   const double flim = pp->mu * (fn > 0 ? fn : 0);
   double fs[3] = {-st * ht[0], -st * ht[1], -st * ht[2]};

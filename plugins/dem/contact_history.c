@@ -23,7 +23,8 @@ int dem_hist_reserve(DemHistSet *s, int64_t cap) {
   return WEAR_OK;
 }
 
-int dem_hist_push(DemHistSet *s, int64_t a, int64_t b, int64_t c, const double ht[3]) {
+int dem_hist_push_r(DemHistSet *s, int64_t a, int64_t b, int64_t c, const double ht[3],
+                    const double hr[3]) {
   if (s->n == s->cap && dem_hist_reserve(s, s->n + 1))
     return WEAR_ERR_MEMORY;
   DemHist *h = &s->h[s->n++];
@@ -31,7 +32,15 @@ int dem_hist_push(DemHistSet *s, int64_t a, int64_t b, int64_t c, const double h
   h->b = b;
   h->c = c;
   memcpy(h->ht, ht, sizeof h->ht);
+  if (hr)
+    memcpy(h->hr, hr, sizeof h->hr);
+  else
+    h->hr[0] = h->hr[1] = h->hr[2] = 0;
   return WEAR_OK;
+}
+
+int dem_hist_push(DemHistSet *s, int64_t a, int64_t b, int64_t c, const double ht[3]) {
+  return dem_hist_push_r(s, a, b, c, ht, NULL);
 }
 
 static int cmp3(int64_t a, int64_t b, int64_t c, const DemHist *y) {
@@ -89,7 +98,8 @@ void dem_hist_free(DemHistSet *s) {
 int dem_hist_from_pairs(DemHistSet *s, const DemPairs *p, const int64_t *ids) {
   s->n = 0;
   for (int64_t k = 0; k < p->n; k++)
-    if (p->touch[k] && dem_hist_push(s, ids[p->i[k]], ids[p->j[k]], 0, p->ht + 3 * k))
+    if (p->touch[k] &&
+        dem_hist_push_r(s, ids[p->i[k]], ids[p->j[k]], 0, p->ht + 3 * k, p->hr + 3 * k))
       return WEAR_ERR_MEMORY;
   dem_hist_sort(s);
   return WEAR_OK;
@@ -102,6 +112,7 @@ void dem_hist_to_pairs(const DemHistSet *s, DemPairs *p, const int64_t *ids) {
     int64_t f = dem_hist_find(s, ids[p->i[k]], ids[p->j[k]], 0);
     if (f >= 0) {
       memcpy(p->ht + 3 * k, s->h[f].ht, 3 * sizeof(double));
+      memcpy(p->hr + 3 * k, s->h[f].hr, 3 * sizeof(double));
       p->touch[k] = 1;
     }
   }

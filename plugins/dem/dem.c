@@ -24,9 +24,14 @@ static const WearParamSpec params[] = {
   {"gravity_x", WEAR_PARAM_REAL, "m/s^2", 0, NULL, -1e4, 1e4, 0, 0, NULL, "gravity, x"},
   {"gravity_y", WEAR_PARAM_REAL, "m/s^2", 0, NULL, -1e4, 1e4, 0, 0, NULL, "gravity, y"},
   {"gravity_z", WEAR_PARAM_REAL, "m/s^2", -9.81, NULL, -1e4, 1e4, 0, 0, NULL, "gravity, z"},
-  {"rolling", WEAR_PARAM_STRING, "", 0, "standard", 0, 0, 0, 0, "standard|rvd|none",
+  {"rolling", WEAR_PARAM_STRING, "", 0, "standard", 0, 0, 0, 0, "standard|rvd|epsd|none",
    "rolling friction: EDEM standard (type A, torque -mu_r F_n R_i w_i/|w_i|), rvd (EDEM "
-   "relative velocity dependent = LIGGGHTS cdt, -mu_r F_n R* w_rel/|w_rel|) or none"},
+   "relative velocity dependent = LIGGGHTS cdt, -mu_r F_n R* w_rel/|w_rel|), epsd (EDEM type "
+   "C = LIGGGHTS epsd2: spring k_r = S_t R*^2 capped at mu_r F_n R*, dashpot rolling_damping) "
+   "or none"},
+  {"rolling_damping", WEAR_PARAM_REAL, "1", 0, NULL, 0, 10, 0, 0, NULL,
+   "epsd only: rolling viscous damping ratio eta_r, torque -2 eta_r sqrt(I_r k_r) w_t while "
+   "the spring is below its cap (0: none, as LIGGGHTS epsd2)"},
   {"coulomb", WEAR_PARAM_STRING, "", 0, "total", 0, 0, 0, 0, "spring|total",
    "Coulomb test on spring + damping (total, LAMMPS / Chrono: |F_t| <= mu F_n always) or on "
    "the spring only, damping dropped while sliding (spring, LIGGGHTS: the first step of a "
@@ -181,7 +186,9 @@ static int dem_setup(WearEffect *e, void *state, WearScene *scene) {
   const char *roll = wear_effect_string(e, "rolling");
   s->model.rolling = !strcmp(roll, "standard") ? DEM_ROLL_STANDARD
                      : !strcmp(roll, "rvd")    ? DEM_ROLL_RVD
+                     : !strcmp(roll, "epsd")   ? DEM_ROLL_EPSD
                                                : DEM_ROLL_NONE;
+  s->model.roll_damping = wear_effect_real(e, "rolling_damping");
   s->model.coulomb =
       !strcmp(wear_effect_string(e, "coulomb"), "total") ? DEM_COULOMB_TOTAL : DEM_COULOMB_SPRING;
   s->model.clamp = wear_effect_bool(e, "clamp_attractive");
@@ -540,7 +547,7 @@ static int dem_checkpoint(WearEffect *e, void *state, WearBlob *out) {
   DemState *s = state;
   /* the pair histories by particle id, as saved at the end of the last outer step */
   const DemHistSet *pp = &s->hist_pp;
-  DemCkHeader h = {DEM_CK_MAGIC, 1, s->time, s->dt, s->dt_limit, s->skin, s->t_ref,
+  DemCkHeader h = {DEM_CK_MAGIC, 2, s->time, s->dt, s->dt_limit, s->skin, s->t_ref,
                    s->steps, s->rebuilds, s->escaped, s->n_ref, pp->n, s->hist_w.n,
                    s->forces_valid};
   int rc = wear_blob_append(out, &h, sizeof h);
@@ -562,10 +569,10 @@ static int dem_restore(WearEffect *e, void *state, const void *data, size_t n) {
   memcpy(&h, data, sizeof h);
   size_t want = sizeof h + (size_t)h.n_ref * 3 * sizeof(double) +
                 (size_t)(h.npp + h.nw) * sizeof(DemHist);
-  if (h.magic != DEM_CK_MAGIC || h.version != 1 || h.n_ref < 0 || h.npp < 0 || h.nw < 0 ||
+  if (h.magic != DEM_CK_MAGIC || h.version != 2 || h.n_ref < 0 || h.npp < 0 || h.nw < 0 ||
       n != want)
     return wear_effect_error(e, WEAR_ERR_FORMAT,
-                             "checkpoint state: %zu bytes, not a DEM state of version 1", n);
+                             "checkpoint state: %zu bytes, not a DEM state of version 2", n);
   const char *p = (const char *)data + sizeof h;
   s->time = h.time;
   s->dt = h.dt;

@@ -39,7 +39,12 @@ typedef struct DemPair {
   double mur;    /* rolling friction */
 } DemPair;
 
-typedef enum DemRolling { DEM_ROLL_NONE = 0, DEM_ROLL_STANDARD = 1, DEM_ROLL_RVD = 2 } DemRolling;
+typedef enum DemRolling {
+  DEM_ROLL_NONE = 0,
+  DEM_ROLL_STANDARD = 1,
+  DEM_ROLL_RVD = 2,
+  DEM_ROLL_EPSD = 3 /* elastic-plastic spring-dashpot (EDEM type C, LIGGGHTS epsd2 + damping) */
+} DemRolling;
 typedef enum DemCoulomb { DEM_COULOMB_SPRING = 0, DEM_COULOMB_TOTAL = 1 } DemCoulomb;
 typedef enum DemRestMap { DEM_REST_EDEM = 0, DEM_REST_EXACT = 1 } DemRestMap;
 
@@ -48,6 +53,7 @@ typedef struct DemModel {
   int rolling;  /* DemRolling */
   int coulomb;  /* DemCoulomb: damping outside (spring) or inside (total) the Coulomb test */
   int clamp;    /* 1: normal force clamped at >= 0 (no attraction at the end of a contact) */
+  double roll_damping; /* EPSD: rolling viscous damping ratio eta_r (0: LIGGGHTS epsd2) */
 } DemModel;
 
 /* props.c */
@@ -72,6 +78,7 @@ typedef struct DemContactOut {
   double fn_el;   /* N: elastic Hertz part, >= 0 */
   double ft[3];   /* N: tangential force on body i */
   double vt_mag;  /* m/s: tangential speed at the contact point */
+  double st;      /* N/m: tangential stiffness S_t = 8 G* sqrt(R* delta) (EPSD rolling) */
 } DemContactOut;
 
 /* Hertz-Mindlin no-slip contact.  n: unit normal pointing from body j into body i; delta > 0
@@ -85,6 +92,13 @@ void dem_hertz(const DemModel *m, const DemPair *pp, double delta, double rstar,
 /* rolling.c: torque on body i (ti) and body j (tj, may be NULL for a wall) */
 void dem_rolling(int model, double mur, double fn_el, double ai, double aj, double rstar,
                  const double wi[3], const double wj[3], double ti[3], double tj[3]);
+/* rolling.c, EPSD: elastic-plastic spring-dashpot rolling torque with the history hr (in/out,
+ * the spring torque on j's side, kept in the tangent plane).  st: the contact's tangential
+ * stiffness S_t (k_r = S_t R*^2); ir: the rolling inertia (1/(I_i + m_i R_i^2) +
+ * 1/(I_j + m_j R_j^2))^-1, used only with damping; wj may be NULL (a fixed wall). */
+void dem_rolling_epsd(const DemModel *m, double mur, double fn_el, double st, double rstar,
+                      double ir, const double n[3], const double wi[3], const double wj[3],
+                      double dt_hist, double hr[3], double ti[3], double tj[3]);
 
 /* ---- neighbour lists (neighbour_cells.c) -------------------------------------------------- */
 typedef struct DemCells {
@@ -99,6 +113,7 @@ typedef struct DemPairs {
   int64_t n, cap;
   int32_t *i, *j;  /* particle indices, ids[i] < ids[j] */
   double *ht;      /* 3 per pair: tangential displacement of i relative to j */
+  double *hr;      /* 3 per pair: EPSD rolling spring torque (zero for the other models) */
   uint8_t *touch;  /* 1 while in contact */
 } DemPairs;
 
@@ -114,6 +129,7 @@ void dem_pairs_free(DemPairs *p);
 typedef struct DemHist {
   int64_t a, b, c;
   double ht[3];
+  double hr[3]; /* EPSD rolling spring torque */
 } DemHist;
 
 typedef struct DemHistSet {
@@ -123,6 +139,9 @@ typedef struct DemHistSet {
 
 int dem_hist_reserve(DemHistSet *s, int64_t cap);
 int dem_hist_push(DemHistSet *s, int64_t a, int64_t b, int64_t c, const double ht[3]);
+/* The same with the rolling history (hr NULL: zero). */
+int dem_hist_push_r(DemHistSet *s, int64_t a, int64_t b, int64_t c, const double ht[3],
+                    const double hr[3]);
 void dem_hist_sort(DemHistSet *s);
 /* Index of the entry with this key, or -1. */
 int64_t dem_hist_find(const DemHistSet *s, int64_t a, int64_t b, int64_t c);

@@ -52,9 +52,15 @@ static int wall_contact(DemState *s, const DemArrays *a, int64_t i, const double
     h = dem_hist_find2(&s->hist_w, id, wall_key); /* carried across faces of one surface */
   if (h >= 0)
     memcpy(ht, s->hist_w.h[h].ht, sizeof ht);
+  double hr[3] = {0, 0, 0};
+  if (h >= 0)
+    memcpy(hr, s->hist_w.h[h].hr, sizeof hr);
   const DemPair *pp = &s->pair[a->mat[i] * (s->nmat + 1) + s->nmat];
   dem_hertz(&s->model, pp, delta, R, a->m[i], n, vc, dt_hist, ht, out);
-  if (dem_hist_push(&s->hist_wn, id, wall_key, tri, ht))
+  if (s->model.rolling == DEM_ROLL_EPSD) /* wall: R* = R_i, I_r = I_i + m_i R_i^2 */
+    dem_rolling_epsd(&s->model, pp->mur, out->fn_el, out->st, R, 1.4 * a->m[i] * R * R, n, wi,
+                     wq, dt_hist, hr, a->t + 3 * i, NULL);
+  if (dem_hist_push_r(&s->hist_wn, id, wall_key, tri, ht, hr))
     return WEAR_ERR_MEMORY;
   double F[3];
   for (int k = 0; k < 3; k++)
@@ -63,7 +69,7 @@ static int wall_contact(DemState *s, const DemArrays *a, int64_t i, const double
   double tq[3];
   dem_cross(rc, out->ft, tq);
   add3(a->t + 3 * i, tq, 1.0);
-  if (s->model.rolling != DEM_ROLL_NONE)
+  if (s->model.rolling == DEM_ROLL_STANDARD || s->model.rolling == DEM_ROLL_RVD)
     dem_rolling(s->model.rolling, pp->mur, out->fn_el, ai, 0, R, wi, wq, a->t + 3 * i, NULL);
   return WEAR_OK;
 }
@@ -88,6 +94,7 @@ int dem_forces(DemState *s, const DemArrays *a, double dt_hist, int accumulate, 
       if (P->touch[k]) {
         P->touch[k] = 0;
         P->ht[3 * k] = P->ht[3 * k + 1] = P->ht[3 * k + 2] = 0;
+        P->hr[3 * k] = P->hr[3 * k + 1] = P->hr[3 * k + 2] = 0;
       }
       continue;
     }
@@ -120,7 +127,15 @@ int dem_forces(DemState *s, const DemArrays *a, double dt_hist, int accumulate, 
     dem_cross(nv, o.ft, nxf);
     add3(a->t + 3 * i, nxf, -ai);
     add3(a->t + 3 * j, nxf, -aj);
-    if (s->model.rolling != DEM_ROLL_NONE)
+    if (s->model.rolling == DEM_ROLL_EPSD) {
+      double ir = 0;
+      if (s->model.roll_damping > 0) { /* I_i + m_i R_i^2 = 7/5 m_i R_i^2 per body, in series */
+        double ki = 1.4 * a->m[i] * ri * ri, kj = 1.4 * a->m[j] * rj * rj;
+        ir = ki * kj / (ki + kj);
+      }
+      dem_rolling_epsd(&s->model, pp->mur, o.fn_el, o.st, rstar, ir, nv, wi, wj, dt_hist,
+                       P->hr + 3 * k, a->t + 3 * i, a->t + 3 * j);
+    } else if (s->model.rolling != DEM_ROLL_NONE)
       dem_rolling(s->model.rolling, pp->mur, o.fn_el, ai, aj, rstar, wi, wj, a->t + 3 * i,
                   a->t + 3 * j);
   }

@@ -78,6 +78,7 @@ void dem_pairs_free(DemPairs *p) {
   free(p->i);
   free(p->j);
   free(p->ht);
+  free(p->hr);
   free(p->touch);
   memset(p, 0, sizeof *p);
 }
@@ -97,6 +98,10 @@ static int pairs_push(DemPairs *p, int32_t i, int32_t j) {
     if (!h)
       return WEAR_ERR_MEMORY;
     p->ht = h;
+    double *hr = realloc(p->hr, (size_t)cap * 3 * sizeof *hr);
+    if (!hr)
+      return WEAR_ERR_MEMORY;
+    p->hr = hr;
     uint8_t *t = realloc(p->touch, (size_t)cap);
     if (!t)
       return WEAR_ERR_MEMORY;
@@ -106,6 +111,7 @@ static int pairs_push(DemPairs *p, int32_t i, int32_t j) {
   p->i[p->n] = i;
   p->j[p->n] = j;
   p->ht[3 * p->n] = p->ht[3 * p->n + 1] = p->ht[3 * p->n + 2] = 0;
+  p->hr[3 * p->n] = p->hr[3 * p->n + 1] = p->hr[3 * p->n + 2] = 0;
   p->touch[p->n] = 0;
   p->n++;
   return WEAR_OK;

@@ -8,6 +8,7 @@ dem_tests = {
   'mesh': 'test_dem_mesh.c',
   'tool': 'test_dem_tool.c',
   'hard': 'test_dem_hard.c',
+  'epsd': 'test_dem_epsd.c',
 }
 foreach name, src : dem_tests
   if not fs.exists(src)
