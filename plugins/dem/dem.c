@@ -58,6 +58,10 @@ static const WearParamSpec params[] = {
   {"domain", WEAR_PARAM_STRING, "m", 0, "", 0, 0, 0, 0, NULL,
    "'xlo, ylo, zlo, xhi, yhi, zhi': particles leaving it are removed after the outer step, "
    "counted and warned about (empty: no limit)"},
+  {"threads", WEAR_PARAM_INT, "1", 1, NULL, 1, 256, 0, 0, NULL,
+   "OpenMP threads of the force loop.  1: serial, the same scene gives bit-identical results; "
+   "more: bit-identical from run to run and for any thread count > 1, equal to the serial "
+   "forces to round-off (another summation order)"},
   {"series", WEAR_PARAM_STRING, "", 0, "dem", 0, 0, 0, 0, NULL,
    "time series: draft force, contacts on the tool, kinetic energy, ... per outer step"},
 };
@@ -80,6 +84,7 @@ static void state_free(void *p) {
     free(s->surfs[k].x_ref);
   }
   free(s->surfs);
+  dem_forces_free(s);
   dem_cells_free(&s->cells);
   dem_pairs_free(&s->pairs);
   dem_mesh_candidates_free(&s->mc);
@@ -189,6 +194,7 @@ static int dem_setup(WearEffect *e, void *state, WearScene *scene) {
                      : !strcmp(roll, "epsd")   ? DEM_ROLL_EPSD
                                                : DEM_ROLL_NONE;
   s->model.roll_damping = wear_effect_real(e, "rolling_damping");
+  s->threads = (int)wear_effect_int(e, "threads");
   s->model.coulomb =
       !strcmp(wear_effect_string(e, "coulomb"), "total") ? DEM_COULOMB_TOTAL : DEM_COULOMB_SPRING;
   s->model.clamp = wear_effect_bool(e, "clamp_attractive");

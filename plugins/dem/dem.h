@@ -111,6 +111,7 @@ typedef struct DemCells {
 
 typedef struct DemPairs {
   int64_t n, cap;
+  uint64_t version; /* incremented by every build (the force loop's copies follow it) */
   int32_t *i, *j;  /* particle indices, ids[i] < ids[j] */
   double *ht;      /* 3 per pair: tangential displacement of i relative to j */
   double *hr;      /* 3 per pair: EPSD rolling spring torque (zero for the other models) */
@@ -255,6 +256,8 @@ typedef struct DemState {
   DemHistSet hist_w, hist_wn; /* wall and mesh contacts of the last step, and this step's */
   DemAccum acc;
   int accum_on;
+  int threads;              /* OpenMP threads of the force loop (1: serial, bit-identical) */
+  struct DemFast *fast;     /* forces.c: particles in cell order, the threaded pair pass */
 } DemState;
 
 typedef struct DemArrays {
@@ -268,5 +271,6 @@ typedef struct DemArrays {
 /* Forces and torques at the current positions; dt_hist as in dem_hertz; accumulate: add to
  * the tool's accumulators (dt_acc seconds this evaluation stands for). */
 int dem_forces(DemState *s, const DemArrays *a, double dt_hist, int accumulate, double dt_acc);
+void dem_forces_free(DemState *s);
 /* Surface node positions at time t. */
 int dem_surfaces_update(DemState *s, double t);

@@ -6,8 +6,24 @@
  * delta, the contact point sits a_i = R_i - delta/2 from the centre of i (and a_j from j); the
  * relative velocity at the contact point is v_i + w_i x (-a_i n) - v_j - w_j x (a_j n).  A wall
  * or surface is body j with infinite mass and radius (R* = R_i, m* = m_i) and its rigid-motion
- * velocity at the contact point. */
+ * velocity at the contact point.
+ *
+ * Speed (docs/dem_performance.md).  At every neighbour-list build the particles are put in
+ * cell order (an internal permutation: the core's arrays and indices are left as the caller
+ * has them) and the pair list is translated to that order, so that the pair pass reads and
+ * writes memory that is close together whatever order the caller's particles are in.  Each
+ * evaluation gathers positions and velocities into that order and scatters forces and
+ * torques back.
+ *   threads = 1: each pair adds to both particles at once, in pair order: the same
+ *     operations in the same order as a loop over the caller's arrays, so bit-identical.
+ *   threads > 1 (OpenMP): pass 1 over pairs (any thread) stores each pair's force and its two
+ *     torques; pass 2 over particles (any thread) sums them per particle in pair order.  No
+ *     sum depends on the thread count or the schedule: bit-identical run to run and for every
+ *     thread count > 1, equal to the serial forces to round-off (the torque of a pair is
+ *     summed before it is added).  Plane walls run in the same way (per particle), surfaces
+ *     serially (their accumulators are shared by particles). */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "dem.h"
@@ -74,70 +90,264 @@ static int wall_contact(DemState *s, const DemArrays *a, int64_t i, const double
   return WEAR_OK;
 }
 
+/* Particles in cell order and the pair list in that order. */
+typedef struct DemFast {
+  uint64_t version;      /* the pair list's version this was built for */
+  int64_t n, cap_n, cap_p, npairs;
+  int32_t *perm;         /* internal index -> caller's index */
+  int32_t *inv;          /* caller's index -> internal index */
+  double *x, *v, *w, *f, *t; /* 3 per particle, internal order */
+  double *r, *m;
+  int32_t *mat;
+  int32_t *pi, *pj;      /* pairs in internal indices */
+  /* threads > 1 */
+  double *pf;            /* 9 per pair: force on i, torque on i, torque on j */
+  int32_t *cs;           /* per particle: start of its pair entries (n + 1) */
+  int32_t *ce;           /* 2 per pair: pair index, + 1, negated where the particle is j */
+  int64_t cap_ce;
+} DemFast;
+
+void dem_forces_free(DemState *s) {
+  DemFast *F = s->fast;
+  if (!F)
+    return;
+  free(F->perm);
+  free(F->inv);
+  free(F->x);
+  free(F->v);
+  free(F->w);
+  free(F->f);
+  free(F->t);
+  free(F->r);
+  free(F->m);
+  free(F->mat);
+  free(F->pi);
+  free(F->pj);
+  free(F->pf);
+  free(F->cs);
+  free(F->ce);
+  free(F);
+  s->fast = NULL;
+}
+
+static int grow(void **p, int64_t count, size_t size) {
+  void *g = realloc(*p, (size_t)(count > 0 ? count : 1) * size);
+  if (!g)
+    return WEAR_ERR_MEMORY;
+  *p = g;
+  return WEAR_OK;
+}
+
+/* After a neighbour-list build: the cell order, the constant per-particle data in it, the
+ * pair list in internal indices and (threads > 1) each particle's pair entries. */
+static int fast_build(DemState *s, const DemArrays *a) {
+  if (!s->fast && !(s->fast = calloc(1, sizeof *s->fast)))
+    return WEAR_ERR_MEMORY;
+  DemFast *F = s->fast;
+  const int64_t n = a->n;
+  if (n > F->cap_n) {
+    if (grow((void **)&F->perm, n, sizeof *F->perm) || grow((void **)&F->inv, n, sizeof *F->inv) ||
+        grow((void **)&F->x, 3 * n, sizeof *F->x) || grow((void **)&F->v, 3 * n, sizeof *F->v) ||
+        grow((void **)&F->w, 3 * n, sizeof *F->w) || grow((void **)&F->f, 3 * n, sizeof *F->f) ||
+        grow((void **)&F->t, 3 * n, sizeof *F->t) || grow((void **)&F->r, n, sizeof *F->r) ||
+        grow((void **)&F->m, n, sizeof *F->m) || grow((void **)&F->mat, n, sizeof *F->mat) ||
+        grow((void **)&F->cs, n + 1, sizeof *F->cs))
+      return WEAR_ERR_MEMORY;
+    F->cap_n = n;
+  }
+  F->n = n;
+  /* cell order: the cells' lists as the pair build walked them */
+  const DemCells *c = &s->cells;
+  int64_t k = 0;
+  if (c->head && n > 0 && c->cap_n >= n)
+    for (int64_t cell = 0; cell < c->ncells; cell++)
+      for (int32_t i = c->head[cell]; i >= 0; i = c->next[i])
+        F->perm[k++] = i;
+  if (k != n) /* no cells (no particles): identity */
+    for (k = 0; k < n; k++)
+      F->perm[k] = (int32_t)k;
+  for (k = 0; k < n; k++) {
+    const int32_t i = F->perm[k];
+    F->inv[i] = (int32_t)k;
+    F->r[k] = a->r[i];
+    F->m[k] = a->m[i];
+    F->mat[k] = a->mat[i];
+  }
+  const DemPairs *P = &s->pairs;
+  if (P->n > F->cap_p) {
+    if (grow((void **)&F->pi, P->n, sizeof *F->pi) || grow((void **)&F->pj, P->n, sizeof *F->pj))
+      return WEAR_ERR_MEMORY;
+    F->cap_p = P->n;
+    free(F->pf); /* sized on demand below */
+    F->pf = NULL;
+  }
+  F->npairs = P->n;
+  for (k = 0; k < P->n; k++) {
+    F->pi[k] = F->inv[P->i[k]];
+    F->pj[k] = F->inv[P->j[k]];
+  }
+  if (s->threads > 1) {
+    if (!F->pf && grow((void **)&F->pf, 9 * F->cap_p, sizeof *F->pf))
+      return WEAR_ERR_MEMORY;
+    if (2 * P->n > F->cap_ce) {
+      if (grow((void **)&F->ce, 2 * P->n, sizeof *F->ce))
+        return WEAR_ERR_MEMORY;
+      F->cap_ce = 2 * P->n;
+    }
+    /* counting sort by particle; ascending pair index within each particle's entries */
+    memset(F->cs, 0, (size_t)(n + 1) * sizeof *F->cs);
+    for (k = 0; k < P->n; k++) {
+      F->cs[F->pi[k] + 1]++;
+      F->cs[F->pj[k] + 1]++;
+    }
+    for (k = 0; k < n; k++)
+      F->cs[k + 1] += F->cs[k];
+    for (k = 0; k < P->n; k++) {
+      F->ce[F->cs[F->pi[k]]++] = (int32_t)(k + 1);
+      F->ce[F->cs[F->pj[k]]++] = (int32_t)(-(k + 1));
+    }
+    for (k = n; k > 0; k--)
+      F->cs[k] = F->cs[k - 1];
+    F->cs[0] = 0;
+  }
+  F->version = P->version;
+  return WEAR_OK;
+}
+
+/* One particle pair: the force on i (-F on j) and the torques added to ti and tj.  Returns 0
+ * when the pair does not touch (its history is cleared). */
+static inline int pair_force(const DemState *s, const DemFast *F, DemPairs *P, int64_t k,
+                             double dt_hist, double Fo[3], double *ti, double *tj) {
+  const int32_t i = F->pi[k], j = F->pj[k];
+  const double *xi = F->x + 3 * i, *xj = F->x + 3 * j;
+  const double d[3] = {xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]};
+  const double ri = F->r[i], rj = F->r[j], sum = ri + rj;
+  const double d2 = dem_dot(d, d);
+  if (d2 >= sum * sum) {
+    if (P->touch[k]) {
+      P->touch[k] = 0;
+      P->ht[3 * k] = P->ht[3 * k + 1] = P->ht[3 * k + 2] = 0;
+      P->hr[3 * k] = P->hr[3 * k + 1] = P->hr[3 * k + 2] = 0;
+    }
+    return 0;
+  }
+  P->touch[k] = 1;
+  const double dist = sqrt(d2);
+  const double nv[3] = {d[0] / dist, d[1] / dist, d[2] / dist};
+  const double delta = sum - dist;
+  const double ai = ri - 0.5 * delta, aj = rj - 0.5 * delta;
+  const double *wi = F->w + 3 * i, *wj = F->w + 3 * j;
+  const double rci[3] = {-ai * nv[0], -ai * nv[1], -ai * nv[2]};
+  const double rcj[3] = {aj * nv[0], aj * nv[1], aj * nv[2]};
+  double ui[3], uj[3];
+  dem_cross(wi, rci, ui);
+  dem_cross(wj, rcj, uj);
+  double vc[3];
+  for (int c = 0; c < 3; c++)
+    vc[c] = F->v[3 * i + c] + ui[c] - F->v[3 * j + c] - uj[c];
+  const double rstar = ri * rj / sum;
+  const double mstar = F->m[i] * F->m[j] / (F->m[i] + F->m[j]);
+  const DemPair *pp = &s->pair[F->mat[i] * (s->nmat + 1) + F->mat[j]];
+  DemContactOut o;
+  dem_hertz(&s->model, pp, delta, rstar, mstar, nv, vc, dt_hist, P->ht + 3 * k, &o);
+  for (int c = 0; c < 3; c++)
+    Fo[c] = o.fn * nv[c] + o.ft[c];
+  /* torques: r_ci x F_t on i, r_cj x (-F_t) on j; both are -a n x F_t */
+  double nxf[3];
+  dem_cross(nv, o.ft, nxf);
+  add3(ti, nxf, -ai);
+  add3(tj, nxf, -aj);
+  if (s->model.rolling == DEM_ROLL_EPSD) {
+    double ir = 0;
+    if (s->model.roll_damping > 0) { /* I_i + m_i R_i^2 = 7/5 m_i R_i^2 per body, in series */
+      double ki = 1.4 * F->m[i] * ri * ri, kj = 1.4 * F->m[j] * rj * rj;
+      ir = ki * kj / (ki + kj);
+    }
+    dem_rolling_epsd(&s->model, pp->mur, o.fn_el, o.st, rstar, ir, nv, wi, wj, dt_hist,
+                     P->hr + 3 * k, ti, tj);
+  } else if (s->model.rolling != DEM_ROLL_NONE)
+    dem_rolling(s->model.rolling, pp->mur, o.fn_el, ai, aj, rstar, wi, wj, ti, tj);
+  return 1;
+}
+
+static void pairs_serial(DemState *s, DemFast *F, double dt_hist) {
+  DemPairs *P = &s->pairs;
+  for (int64_t k = 0; k < F->npairs; k++) {
+    const int32_t i = F->pi[k], j = F->pj[k];
+    double Fo[3];
+    /* forces and torques live in separate arrays, so adding the torques inside pair_force
+     * before the forces leaves every sum in the order of a loop over the caller's arrays */
+    if (!pair_force(s, F, P, k, dt_hist, Fo, F->t + 3 * i, F->t + 3 * j))
+      continue;
+    add3(F->f + 3 * i, Fo, 1.0);
+    add3(F->f + 3 * j, Fo, -1.0);
+  }
+}
+
+static void pairs_threaded(DemState *s, DemFast *F, double dt_hist) {
+  DemPairs *P = &s->pairs;
+  const int64_t np = F->npairs, n = F->n;
+  double *pf = F->pf;
+#pragma omp parallel num_threads(s->threads)
+  {
+#pragma omp for schedule(static)
+    for (int64_t k = 0; k < np; k++) {
+      double *q = pf + 9 * k;
+      q[3] = q[4] = q[5] = q[6] = q[7] = q[8] = 0;
+      if (!pair_force(s, F, P, k, dt_hist, q, q + 3, q + 6))
+        q[0] = q[1] = q[2] = 0;
+    }
+#pragma omp for schedule(static)
+    for (int64_t i = 0; i < n; i++) {
+      double *fi = F->f + 3 * i, *ti = F->t + 3 * i;
+      for (int32_t e = F->cs[i]; e < F->cs[i + 1]; e++) {
+        const int32_t c = F->ce[e];
+        if (c > 0) {
+          const double *q = pf + 9 * (int64_t)(c - 1);
+          add3(fi, q, 1.0);
+          add3(ti, q + 3, 1.0);
+        } else {
+          const double *q = pf + 9 * (int64_t)(-c - 1);
+          add3(fi, q, -1.0);
+          add3(ti, q + 6, 1.0);
+        }
+      }
+    }
+  }
+}
+
 int dem_forces(DemState *s, const DemArrays *a, double dt_hist, int accumulate, double dt_acc) {
   const int64_t n = a->n;
-  for (int64_t i = 0; i < n; i++)
-    for (int k = 0; k < 3; k++) {
-      a->f[3 * i + k] = a->m[i] * s->g[k];
-      a->t[3 * i + k] = 0;
+  if (!s->fast || s->fast->version != s->pairs.version || s->fast->n != n) {
+    if (fast_build(s, a))
+      return WEAR_ERR_MEMORY;
+  }
+  DemFast *F = s->fast;
+  if (s->threads > 1 && !F->pf && fast_build(s, a))
+    return WEAR_ERR_MEMORY;
+  /* gather (internal order), gravity */
+  for (int64_t k = 0; k < n; k++) {
+    const int32_t i = F->perm[k];
+    for (int c = 0; c < 3; c++) {
+      F->x[3 * k + c] = a->x[3 * i + c];
+      F->v[3 * k + c] = a->v[3 * i + c];
+      F->w[3 * k + c] = a->w[3 * i + c];
+      F->f[3 * k + c] = F->m[k] * s->g[c];
+      F->t[3 * k + c] = 0;
     }
+  }
   /* particle pairs */
-  const int nm1 = s->nmat + 1;
-  DemPairs *P = &s->pairs;
-  for (int64_t k = 0; k < P->n; k++) {
-    const int32_t i = P->i[k], j = P->j[k];
-    const double *xi = a->x + 3 * i, *xj = a->x + 3 * j;
-    double d[3] = {xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]};
-    const double ri = a->r[i], rj = a->r[j], sum = ri + rj;
-    double d2 = dem_dot(d, d);
-    if (d2 >= sum * sum) {
-      if (P->touch[k]) {
-        P->touch[k] = 0;
-        P->ht[3 * k] = P->ht[3 * k + 1] = P->ht[3 * k + 2] = 0;
-        P->hr[3 * k] = P->hr[3 * k + 1] = P->hr[3 * k + 2] = 0;
-      }
-      continue;
+  if (s->threads > 1)
+    pairs_threaded(s, F, dt_hist);
+  else
+    pairs_serial(s, F, dt_hist);
+  /* scatter */
+  for (int64_t k = 0; k < n; k++) {
+    const int32_t i = F->perm[k];
+    for (int c = 0; c < 3; c++) {
+      a->f[3 * i + c] = F->f[3 * k + c];
+      a->t[3 * i + c] = F->t[3 * k + c];
     }
-    P->touch[k] = 1;
-    double dist = sqrt(d2);
-    double nv[3] = {d[0] / dist, d[1] / dist, d[2] / dist};
-    double delta = sum - dist;
-    double ai = ri - 0.5 * delta, aj = rj - 0.5 * delta;
-    const double *wi = a->w + 3 * i, *wj = a->w + 3 * j;
-    double rci[3] = {-ai * nv[0], -ai * nv[1], -ai * nv[2]};
-    double rcj[3] = {aj * nv[0], aj * nv[1], aj * nv[2]};
-    double ui[3], uj[3];
-    dem_cross(wi, rci, ui);
-    dem_cross(wj, rcj, uj);
-    double vc[3];
-    for (int c = 0; c < 3; c++)
-      vc[c] = a->v[3 * i + c] + ui[c] - a->v[3 * j + c] - uj[c];
-    const double rstar = ri * rj / sum;
-    const double mstar = a->m[i] * a->m[j] / (a->m[i] + a->m[j]);
-    const DemPair *pp = &s->pair[a->mat[i] * nm1 + a->mat[j]];
-    DemContactOut o;
-    dem_hertz(&s->model, pp, delta, rstar, mstar, nv, vc, dt_hist, P->ht + 3 * k, &o);
-    double F[3];
-    for (int c = 0; c < 3; c++)
-      F[c] = o.fn * nv[c] + o.ft[c];
-    add3(a->f + 3 * i, F, 1.0);
-    add3(a->f + 3 * j, F, -1.0);
-    /* torques: r_ci x F_t on i, r_cj x (-F_t) on j; both are -a n x F_t */
-    double nxf[3];
-    dem_cross(nv, o.ft, nxf);
-    add3(a->t + 3 * i, nxf, -ai);
-    add3(a->t + 3 * j, nxf, -aj);
-    if (s->model.rolling == DEM_ROLL_EPSD) {
-      double ir = 0;
-      if (s->model.roll_damping > 0) { /* I_i + m_i R_i^2 = 7/5 m_i R_i^2 per body, in series */
-        double ki = 1.4 * a->m[i] * ri * ri, kj = 1.4 * a->m[j] * rj * rj;
-        ir = ki * kj / (ki + kj);
-      }
-      dem_rolling_epsd(&s->model, pp->mur, o.fn_el, o.st, rstar, ir, nv, wi, wj, dt_hist,
-                       P->hr + 3 * k, a->t + 3 * i, a->t + 3 * j);
-    } else if (s->model.rolling != DEM_ROLL_NONE)
-      dem_rolling(s->model.rolling, pp->mur, o.fn_el, ai, aj, rstar, wi, wj, a->t + 3 * i,
-                  a->t + 3 * j);
   }
   /* walls and surfaces */
   s->hist_wn.n = 0;

@@ -5,7 +5,7 @@ dem_srcs = files('dem.c', 'props.c', 'timestep.c', 'contact_hertz.c', 'rolling.c
   'forces.c')
 wear_plugin_dem = shared_module('wear-dem', dem_srcs,
   name_prefix: '',
-  dependencies: [wear_dep, m_dep],
+  dependencies: [wear_dep, m_dep, dependency('openmp', required: false)],
   install: true,
   install_dir: plugin_install_dir,
   install_rpath: plugin_kwargs['install_rpath'])

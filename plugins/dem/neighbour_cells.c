@@ -130,6 +130,7 @@ int dem_pairs_build(DemPairs *p, const DemCells *c, int64_t n, const double *x,
                     const double *r, const int64_t *ids, double skin) {
   (void)n;
   p->n = 0;
+  p->version++;
   const int64_t nx = c->nc[0], ny = c->nc[1], nz = c->nc[2];
   for (int64_t cz = 0; cz < nz; cz++)
     for (int64_t cy = 0; cy < ny; cy++)
