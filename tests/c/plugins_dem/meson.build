@@ -9,6 +9,7 @@ dem_tests = {
   'tool': 'test_dem_tool.c',
   'hard': 'test_dem_hard.c',
   'epsd': 'test_dem_epsd.c',
+  'threads': 'test_dem_threads.c',
 }
 foreach name, src : dem_tests
   if not fs.exists(src)
