@@ -43,11 +43,71 @@ int dem_surfaces_update(DemState *s, double t) {
   return WEAR_OK;
 }
 
+/* Key order of the wall histories: (particle id, wall key, triangle). */
+static inline int key_less(const DemHist *h, int64_t a, int64_t b, int64_t c) {
+  return h->a != a ? h->a < a : h->b != b ? h->b < b : h->c < c;
+}
+
+/* First entry of the sorted wall histories with key >= (a, b, c).  The particles are visited
+ * in the caller's order, which is nearly always increasing id, so the search gallops forward
+ * from the last answer (O(1) per lookup) and starts over only when a key goes back. */
+static int64_t hist_seek(const DemHistSet *H, int64_t *cursor, int64_t a, int64_t b, int64_t c) {
+  int64_t lo = *cursor;
+  if (lo > H->n || (lo > 0 && !key_less(&H->h[lo - 1], a, b, c)))
+    lo = 0;
+  int64_t hi = lo, step = 1;
+  while (hi < H->n && key_less(&H->h[hi], a, b, c)) {
+    lo = hi + 1;
+    hi += step;
+    step *= 2;
+  }
+  if (hi > H->n)
+    hi = H->n;
+  while (lo < hi) { /* first not less in [lo, hi) */
+    int64_t mid = lo + (hi - lo) / 2;
+    if (key_less(&H->h[mid], a, b, c))
+      lo = mid + 1;
+    else
+      hi = mid;
+  }
+  *cursor = lo;
+  return lo;
+}
+
+static int hist_cmp(const void *x, const void *y) {
+  const DemHist *p = x, *q = y;
+  return key_less(p, q->a, q->b, q->c) ? -1 : key_less(q, p->a, p->b, p->c) ? 1 : 0;
+}
+
+/* Sort this step's wall histories.  They are pushed in particle order, so they are sorted
+ * already or nearly (a particle against two walls pushes keys -1 then -2): insertion sort,
+ * O(n) here, with qsort as the fallback once it moves more than 4 entries per entry. */
+static void hist_sort(DemHistSet *H) {
+  int64_t moves = 0;
+  for (int64_t k = 1; k < H->n; k++) {
+    if (!key_less(&H->h[k], H->h[k - 1].a, H->h[k - 1].b, H->h[k - 1].c))
+      continue;
+    DemHist t = H->h[k];
+    int64_t m = k;
+    while (m > 0 && key_less(&t, H->h[m - 1].a, H->h[m - 1].b, H->h[m - 1].c)) {
+      H->h[m] = H->h[m - 1];
+      m--;
+      moves++;
+    }
+    H->h[m] = t;
+    if (moves > 4 * H->n) {
+      qsort(H->h, (size_t)H->n, sizeof *H->h, hist_cmp);
+      return;
+    }
+  }
+}
+
 /* Contact of particle i with a wall-like body at point q (velocity vq, spin wq).  wall_key
  * and tri identify the history; returns the normal force for the accumulators. */
 static int wall_contact(DemState *s, const DemArrays *a, int64_t i, const double q[3],
                         double dist, const double vq[3], const double wq[3], int64_t wall_key,
-                        int64_t tri, double dt_hist, DemContactOut *out, int *fresh) {
+                        int64_t tri, double dt_hist, DemContactOut *out, int *fresh,
+                        int64_t *cursor) {
   const double *p = a->x + 3 * i;
   const double R = a->r[i];
   double n[3] = {(p[0] - q[0]) / dist, (p[1] - q[1]) / dist, (p[2] - q[2]) / dist};
@@ -62,10 +122,16 @@ static int wall_contact(DemState *s, const DemArrays *a, int64_t i, const double
     vc[k] = a->v[3 * i + k] + wxr[k] - vq[k];
   double ht[3] = {0, 0, 0};
   const int64_t id = a->id[i];
-  int64_t h = dem_hist_find(&s->hist_w, id, wall_key, tri);
+  const DemHistSet *H = &s->hist_w;
+  int64_t h = hist_seek(H, cursor, id, wall_key, tri);
+  if (h >= H->n || H->h[h].a != id || H->h[h].b != wall_key || H->h[h].c != tri)
+    h = -1;
   *fresh = h < 0;
-  if (h < 0 && tri >= 0)
-    h = dem_hist_find2(&s->hist_w, id, wall_key); /* carried across faces of one surface */
+  if (h < 0 && tri >= 0) { /* carried across faces of one surface: its first entry */
+    h = hist_seek(H, cursor, id, wall_key, INT64_MIN);
+    if (h >= H->n || H->h[h].a != id || H->h[h].b != wall_key)
+      h = -1;
+  }
   if (h >= 0)
     memcpy(ht, s->hist_w.h[h].ht, sizeof ht);
   double hr[3] = {0, 0, 0};
@@ -351,6 +417,7 @@ int dem_forces(DemState *s, const DemArrays *a, double dt_hist, int accumulate, 
   }
   /* walls and surfaces */
   s->hist_wn.n = 0;
+  int64_t cursor = 0;
   int64_t tool_contacts = 0;
   double tool_force[3] = {0, 0, 0};
   static const double zero[3] = {0, 0, 0};
@@ -367,7 +434,7 @@ int dem_forces(DemState *s, const DemArrays *a, double dt_hist, int accumulate, 
       DemContactOut o;
       int fresh;
       if (wall_contact(s, a, i, q, fabs(h), zero, zero, -1 - (int64_t)w, -1, dt_hist, &o,
-                       &fresh))
+                       &fresh, &cursor))
         return WEAR_ERR_MEMORY;
     }
     if (s->nsurf == 0 || s->mc.start[i] == s->mc.start[i + 1])
@@ -387,7 +454,7 @@ int dem_forces(DemState *s, const DemArrays *a, double dt_hist, int accumulate, 
       int fresh;
       double f_before[3] = {a->f[3 * i], a->f[3 * i + 1], a->f[3 * i + 2]};
       if (wall_contact(s, a, i, hits[k].q, hits[k].dist, vq, S->w, hits[k].surf,
-                       hits[k].tri, dt_hist, &o, &fresh))
+                       hits[k].tri, dt_hist, &o, &fresh, &cursor))
         return WEAR_ERR_MEMORY;
       if (accumulate && hits[k].surf == s->tool) {
         tool_contacts++;
@@ -409,7 +476,7 @@ int dem_forces(DemState *s, const DemArrays *a, double dt_hist, int accumulate, 
   DemHistSet tmp = s->hist_w;
   s->hist_w = s->hist_wn;
   s->hist_wn = tmp;
-  dem_hist_sort(&s->hist_w);
+  hist_sort(&s->hist_w);
   if (accumulate) {
     add3(s->acc.force, tool_force, 1.0);
     s->acc.contacts += (double)tool_contacts;
