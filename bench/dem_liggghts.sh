@@ -40,53 +40,82 @@ fi
   > todata.log 2>&1
 results=$out/results.txt
 : > "$results"
-peer_run() { # rolling rep
-  log=liggghts_$1_$2.log
-  OMP_NUM_THREADS=1 liggghts -in in.bench -var READCMD read_data -var BED bed.data -var ROLL "$1" \
-    -var NSTEPS "$NSTEPS" -var WTAG "_$1" -log none > "$log" 2>&1
+# Each run is timed twice over: the wall time of the timed loop (LIGGGHTS' "Loop time", our
+# clock around the same NSTEPS), and the process CPU time (user + sys, /usr/bin/time) of the
+# run less that of the same run with 0 timed steps (read, set-up, warm-up), which is what the
+# loop cost in CPU whatever else the machine runs.  Rates: atoms x NSTEPS / time.
+cpu_of() { awk '{print $1 + $2}' "$1"; }
+peer_run() { # rolling rep nsteps -> prints "loop atoms Z ke cpu"
+  log=liggghts_$1_$2_$3.log
+  OMP_NUM_THREADS=1 /usr/bin/time -f "%U %S" -o "$log.time" liggghts -in in.bench \
+    -var READCMD read_data -var BED bed.data -var ROLL "$1" -var NSTEPS "$3" -var WTAG "_$1" \
+    -log none > "$log" 2>&1
   line=$(grep "Loop time" "$log" | tail -1)
-  loop=$(echo "$line" | awk '{print $4}')
-  atoms=$(echo "$line" | awk '{for(i=1;i<=NF;i++) if($i=="with") print $(i+1)}')
-  z=$(awk '$1 ~ /^[0-9]+$/ && NF == 6 {zz = $5; ke = $3} END {print zz, ke}' "$log")
-  awk -v m="$1" -v L="$loop" -v N="$NSTEPS" -v A="$atoms" -v z="$z" \
-    -v ld="$(cut -d' ' -f1 /proc/loadavg)" 'BEGIN{split(z, q, " "); printf "liggghts %-5s threads 1 atoms %d  Z %.2f  ke %.3e J  loop %.2f s  %.3e particle-steps/s  load1 %s\n", m, A, q[1], q[2], L, A*N/L, ld}' \
+  echo "$(echo "$line" | awk '{print $4}') $(echo "$line" | awk '{for(i=1;i<=NF;i++) if($i=="with") print $(i+1)}')" \
+    "$(awk '$1 ~ /^[0-9]+$/ && NF == 6 {zz = $5; ke = $3} END {print zz, ke}' "$log")" "$(cpu_of "$log.time")"
+}
+ours_run() { # rolling threads nsteps -> prints our line, then "cpu"
+  log=libwear_$1_$2_$3.log
+  OMP_NUM_THREADS=$2 WEAR_PLUGIN_PATH="$build/plugins/dem" /usr/bin/time -f "%U %S" -o "$log.time" \
+    "$exe" bed.data "$1" "$3" "$2" > "$log"
+  cat "$log"
+  cpu_of "$log.time"
+}
+report() { # code model threads loop atoms z ke cpu_full cpu_zero
+  awk -v c="$1" -v m="$2" -v t="$3" -v L="$4" -v A="$5" -v z="$6" -v ke="$7" -v cf="$8" -v c0="$9" \
+    -v N="$NSTEPS" -v ld="$(cut -d' ' -f1 /proc/loadavg)" \
+    'BEGIN{printf "%-8s %-5s threads %s atoms %d  Z %.2f  ke %.3e J  loop %.2f s  %.3e particle-steps/s  cpu %.2f s  %.3e particle-steps/cpu-s  load1 %s\n", c, m, t, A, z, ke, L, A*N/L, cf-c0, A*N/(cf-c0), ld}' \
     | tee -a "$results"
 }
-ours_run() { # rolling threads
-  OMP_NUM_THREADS=$2 WEAR_PLUGIN_PATH="$build/plugins/dem" "$exe" bed.data "$1" "$NSTEPS" "$2" \
-    | tee -a "$results"
+one_pair() { # peer-model our-model rep
+  set -- $(peer_run "$1" "$3" "$NSTEPS") "$1" "$2" "$3"
+  pl=$1 pa=$2 pz=$3 pk=$4 pc=$5 pm=$6 om=$7 rep=$8
+  set -- $(peer_run "$pm" "$rep" 0)
+  report liggghts "$pm" 1 "$pl" "$pa" "$pz" "$pk" "$pc" "$5"
+  ours_line=$(ours_run "$om" 1 "$NSTEPS")
+  oc=$(echo "$ours_line" | tail -1)
+  o0=$(ours_run "$om" 1 0 | tail -1)
+  echo "$ours_line" | head -1 > "$out/last_ours.txt"
+  set -- $(head -1 "$out/last_ours.txt")
+  # libwear MODEL threads T atoms N Z z ke K J loop L s ...
+  report libwear "$om" 1 "${13}" "$6" "$8" "${10}" "$oc" "$o0"
+  grep -o "mem [0-9]* B/particle" "$out/last_ours.txt" >> "$out/mem.txt" || true
 }
 for r in $(seq 1 "$REPEATS"); do
-  for pair in "epsd2 epsd" "cdt rvd"; do
-    set -- $pair
-    peer_run "$1" "$r"
-    ours_run "$2" 1
-  done
+  one_pair epsd2 epsd "$r"
+  one_pair cdt rvd "$r"
 done
 if [ -n "$THREADS" ]; then
   for r in $(seq 1 "$REPEATS"); do
-    ours_run epsd 1
-    ours_run epsd "$THREADS"
+    for t in 1 "$THREADS"; do
+      line=$(ours_run epsd "$t" "$NSTEPS")
+      oc=$(echo "$line" | tail -1)
+      o0=$(ours_run epsd "$t" 0 | tail -1)
+      set -- $(echo "$line" | head -1)
+      report libwear epsd "$t" "${13}" "$6" "$8" "${10}" "$oc" "$o0"
+    done
   done
 fi
 echo
-echo "medians of $REPEATS runs, $NSTEPS steps, one core each (same run, alternating):"
+echo "medians of $REPEATS runs, $NSTEPS steps, one core each (same run, alternating); memory: $(sort -u "$out/mem.txt" | tr '\n' ' ')"
 awk '
-  { for (i = 1; i <= NF; i++) if ($i == "particle-steps/s") rate = $(i - 1);
-    key = $1 " " $2 " " $4; v[key] = v[key] " " rate }
+  { for (i = 1; i <= NF; i++) { if ($i == "particle-steps/s") w = $(i - 1); if ($i == "particle-steps/cpu-s") c = $(i - 1); if ($i == "load1") l = $(i + 1) }
+    key = $1 " " $2 " " $4; vw[key] = vw[key] " " w; vc[key] = vc[key] " " c; vl[key] = vl[key] " " l }
   function median(s,   a, n, i, j, t) {
     n = split(s, a, " ");
-    for (i = 1; i <= n; i++) for (j = i + 1; j <= n; j++) if (a[j] < a[i]) { t = a[i]; a[i] = a[j]; a[j] = t }
+    for (i = 1; i <= n; i++) for (j = i + 1; j <= n; j++) if (a[j] + 0 < a[i] + 0) { t = a[i]; a[i] = a[j]; a[j] = t }
     return n % 2 ? a[(n + 1) / 2] : (a[n / 2] + a[n / 2 + 1]) / 2
   }
   END {
-    printf "| model (LIGGGHTS / libwear) | LIGGGHTS M/s | libwear M/s | ratio |\n|---|---|---|---|\n";
+    printf "| model (LIGGGHTS / libwear) | LIGGGHTS M/s wall | libwear M/s wall | ratio wall | LIGGGHTS M/cpu-s | libwear M/cpu-s | ratio cpu | load1 (median) |\n|---|---|---|---|---|---|---|---|\n";
     split("epsd2 epsd cdt rvd", m, " ");
     for (k = 1; k <= 4; k += 2) {
-      a = median(v["liggghts " m[k] " 1"]); b = median(v["libwear " m[k + 1] " 1"]);
-      printf "| %s / %s | %.2f | %.2f | %.2f |\n", m[k], m[k + 1], a / 1e6, b / 1e6, b / a
+      a = median(vw["liggghts " m[k] " 1"]); b = median(vw["libwear " m[k + 1] " 1"]);
+      ac = median(vc["liggghts " m[k] " 1"]); bc = median(vc["libwear " m[k + 1] " 1"]);
+      printf "| %s / %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %s |\n", m[k], m[k + 1], a / 1e6, b / 1e6, b / a, ac / 1e6, bc / 1e6, bc / ac, median(vl["libwear " m[k + 1] " 1"])
     }
-    for (key in v) if (key ~ /^libwear epsd/ && key !~ / 1$/) {
-      split(key, q, " "); printf "libwear epsd, %s threads: %.2f M/s (x %.2f over 1 thread)\n", q[3], median(v[key]) / 1e6, median(v[key]) / median(v["libwear epsd 1"])
+    for (key in vw) if (key ~ /^libwear epsd/ && key !~ / 1$/) {
+      split(key, q, " ");
+      printf "libwear epsd, %s threads: %.2f M/s wall (x %.2f over 1 thread in the same runs)\n", q[3], median(vw[key]) / 1e6, median(vw[key]) / median(vw["libwear epsd 1"])
     }
   }' "$results"

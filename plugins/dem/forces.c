@@ -25,6 +25,9 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "dem.h"
 
@@ -107,7 +110,7 @@ static void hist_sort(DemHistSet *H) {
 static int wall_contact(DemState *s, const DemArrays *a, int64_t i, const double q[3],
                         double dist, const double vq[3], const double wq[3], int64_t wall_key,
                         int64_t tri, double dt_hist, DemContactOut *out, int *fresh,
-                        int64_t *cursor) {
+                        int64_t *cursor, DemHistSet *hist_out) {
   const double *p = a->x + 3 * i;
   const double R = a->r[i];
   double n[3] = {(p[0] - q[0]) / dist, (p[1] - q[1]) / dist, (p[2] - q[2]) / dist};
@@ -142,7 +145,7 @@ static int wall_contact(DemState *s, const DemArrays *a, int64_t i, const double
   if (s->model.rolling == DEM_ROLL_EPSD) /* wall: R* = R_i, I_r = I_i + m_i R_i^2 */
     dem_rolling_epsd(&s->model, pp->mur, out->fn_el, out->st, R, 1.4 * a->m[i] * R * R, n, wi,
                      wq, dt_hist, hr, a->t + 3 * i, NULL);
-  if (dem_hist_push_r(&s->hist_wn, id, wall_key, tri, ht, hr))
+  if (dem_hist_push_r(hist_out, id, wall_key, tri, ht, hr))
     return WEAR_ERR_MEMORY;
   double F[3];
   for (int k = 0; k < 3; k++)
@@ -171,6 +174,8 @@ typedef struct DemFast {
   int32_t *cs;           /* per particle: start of its pair entries (n + 1) */
   int32_t *ce;           /* 2 per pair: pair index, + 1, negated where the particle is j */
   int64_t cap_ce;
+  DemHistSet *th_hist;   /* per thread: plane-wall histories of its particles */
+  int nth;
 } DemFast;
 
 void dem_forces_free(DemState *s) {
@@ -192,6 +197,9 @@ void dem_forces_free(DemState *s) {
   free(F->pf);
   free(F->cs);
   free(F->ce);
+  for (int t = 0; t < F->nth; t++)
+    dem_hist_free(&F->th_hist[t]);
+  free(F->th_hist);
   free(F);
   s->fast = NULL;
 }
@@ -382,6 +390,74 @@ static void pairs_threaded(DemState *s, DemFast *F, double dt_hist) {
   }
 }
 
+/* Plane walls of particle i (caller's index); histories into hist_out. */
+static int planes_of(DemState *s, const DemArrays *a, int64_t i, double dt_hist,
+                     int64_t *cursor, DemHistSet *hist_out) {
+  static const double zero[3] = {0, 0, 0};
+  const double *p = a->x + 3 * i;
+  const double R = a->r[i];
+  for (int w = 0; w < s->nplanes; w++) {
+    const DemPlane *pl = &s->planes[w];
+    double d[3] = {p[0] - pl->p[0], p[1] - pl->p[1], p[2] - pl->p[2]};
+    double h = dem_dot(d, pl->n);
+    if (fabs(h) >= R || h == 0)
+      continue;
+    double q[3] = {p[0] - h * pl->n[0], p[1] - h * pl->n[1], p[2] - h * pl->n[2]};
+    DemContactOut o;
+    int fresh;
+    if (wall_contact(s, a, i, q, fabs(h), zero, zero, -1 - (int64_t)w, -1, dt_hist, &o, &fresh,
+                     cursor, hist_out))
+      return WEAR_ERR_MEMORY;
+  }
+  return WEAR_OK;
+}
+
+/* threads > 1 and no surfaces: each thread takes a contiguous range of particles and its own
+ * history buffer; the buffers joined in thread order are the serial push order, so the
+ * result is the serial one bit for bit. */
+static int planes_threaded(DemState *s, const DemArrays *a, double dt_hist) {
+  DemFast *F = s->fast;
+  const int T = s->threads;
+  if (F->nth < T) {
+    DemHistSet *g = realloc(F->th_hist, (size_t)T * sizeof *g);
+    if (!g)
+      return WEAR_ERR_MEMORY;
+    memset(g + F->nth, 0, (size_t)(T - F->nth) * sizeof *g);
+    F->th_hist = g;
+    F->nth = T;
+  }
+  const int64_t n = a->n;
+  int err = 0, used = 1;
+#pragma omp parallel num_threads(T) reduction(| : err)
+  {
+    int t = 0, nt = 1;
+#ifdef _OPENMP
+    t = omp_get_thread_num();
+    nt = omp_get_num_threads();
+#endif
+#pragma omp single
+    used = nt;
+    DemHistSet *H = &F->th_hist[t];
+    H->n = 0;
+    int64_t cursor = 0;
+    for (int64_t i = n * t / nt; i < n * (t + 1) / nt && !err; i++)
+      err |= planes_of(s, a, i, dt_hist, &cursor, H);
+  }
+  if (err)
+    return WEAR_ERR_MEMORY;
+  int64_t total = 0;
+  for (int t = 0; t < used; t++)
+    total += F->th_hist[t].n;
+  if (dem_hist_reserve(&s->hist_wn, total))
+    return WEAR_ERR_MEMORY;
+  s->hist_wn.n = 0;
+  for (int t = 0; t < used; t++) {
+    memcpy(s->hist_wn.h + s->hist_wn.n, F->th_hist[t].h, (size_t)F->th_hist[t].n * sizeof(DemHist));
+    s->hist_wn.n += F->th_hist[t].n;
+  }
+  return WEAR_OK;
+}
+
 int dem_forces(DemState *s, const DemArrays *a, double dt_hist, int accumulate, double dt_acc) {
   const int64_t n = a->n;
   if (!s->fast || s->fast->version != s->pairs.version || s->fast->n != n) {
@@ -420,23 +496,14 @@ int dem_forces(DemState *s, const DemArrays *a, double dt_hist, int accumulate, 
   int64_t cursor = 0;
   int64_t tool_contacts = 0;
   double tool_force[3] = {0, 0, 0};
-  static const double zero[3] = {0, 0, 0};
-  for (int64_t i = 0; i < n; i++) {
+  const int planes_done = s->threads > 1 && s->nsurf == 0;
+  if (planes_done && planes_threaded(s, a, dt_hist))
+    return WEAR_ERR_MEMORY;
+  for (int64_t i = 0; i < n && !planes_done; i++) {
     const double *p = a->x + 3 * i;
     const double R = a->r[i];
-    for (int w = 0; w < s->nplanes; w++) {
-      const DemPlane *pl = &s->planes[w];
-      double d[3] = {p[0] - pl->p[0], p[1] - pl->p[1], p[2] - pl->p[2]};
-      double h = dem_dot(d, pl->n);
-      if (fabs(h) >= R || h == 0)
-        continue;
-      double q[3] = {p[0] - h * pl->n[0], p[1] - h * pl->n[1], p[2] - h * pl->n[2]};
-      DemContactOut o;
-      int fresh;
-      if (wall_contact(s, a, i, q, fabs(h), zero, zero, -1 - (int64_t)w, -1, dt_hist, &o,
-                       &fresh, &cursor))
-        return WEAR_ERR_MEMORY;
-    }
+    if (planes_of(s, a, i, dt_hist, &cursor, &s->hist_wn))
+      return WEAR_ERR_MEMORY;
     if (s->nsurf == 0 || s->mc.start[i] == s->mc.start[i + 1])
       continue;
     DemMeshHit hits[DEM_MAX_HITS];
@@ -454,7 +521,7 @@ int dem_forces(DemState *s, const DemArrays *a, double dt_hist, int accumulate, 
       int fresh;
       double f_before[3] = {a->f[3 * i], a->f[3 * i + 1], a->f[3 * i + 2]};
       if (wall_contact(s, a, i, hits[k].q, hits[k].dist, vq, S->w, hits[k].surf,
-                       hits[k].tri, dt_hist, &o, &fresh, &cursor))
+                       hits[k].tri, dt_hist, &o, &fresh, &cursor, &s->hist_wn))
         return WEAR_ERR_MEMORY;
       if (accumulate && hits[k].surf == s->tool) {
         tool_contacts++;

@@ -1,8 +1,9 @@
 /* The threads parameter (OpenMP force loop), through the public API, on 343 colliding spheres
  * with friction and EPSD rolling friction in free space:
  *   - the forces of threads = 2 and 3 equal the serial ones (threads = 1) bit for bit (each
- *     particle's force is summed over its pairs in the same order), the torques to round-off
- *     (a pair's two torque terms are added together before they reach the particle);
+ *     particle's force is summed over its pairs in the same order, then its plane walls), the
+ *     torques to round-off (a pair's two torque terms are added together before they reach
+ *     the particle);
  *   - threads = 2 and 3 give bit-identical trajectories over 1600 steps with rebuilds, and a
  *     second threads = 2 run repeats the first bit for bit;
  *   - with threads = 2, linear and angular momentum are conserved to round-off (pair forces
@@ -22,9 +23,15 @@ static double urand(void) {
 
 /* n^3 spheres on a jittered lattice (touching neighbours), random velocities and spins; the
  * same scene for every call. */
-static WearScene *box(WearCtx *ctx, int n, int threads, WearEffect **eff) {
+static WearScene *box(WearCtx *ctx, int n, int threads, int walls, WearEffect **eff) {
   lcg = 12345;
   WearScene *s = dem_scene(ctx, G, NU, 0.5, 0.5, 0.3, eff);
+  if (walls) { /* three planes touching the first layer of each direction (~3 % overlap) */
+    char spec[256];
+    const double w = -0.97 * R;
+    snprintf(spec, sizeof spec, "%g,0,0, 1,0,0; 0,%g,0, 0,1,0; 0,0,%g, 0,0,1", w, w, w);
+    CHECK_OK(ctx, wear_effect_set_string(*eff, "walls", spec));
+  }
   wear_effect_set_real(*eff, "gravity_z", 0);
   wear_effect_set_string(*eff, "rolling", "epsd");
   CHECK_OK(ctx, wear_effect_set_int(*eff, "threads", threads));
@@ -86,10 +93,10 @@ static void unsnap(Snap *o) {
 
 /* Run the box with this many threads for nouter outer steps of 'duration'; snapshot before
  * (s0, may be NULL) and after. */
-static void run(int threads, double duration, int nouter, Snap *s0, Snap *s1) {
+static void run(int threads, int walls, double duration, int nouter, Snap *s0, Snap *s1) {
   WearCtx *ctx = dem_ctx();
   WearEffect *eff;
-  WearScene *s = box(ctx, 7, threads, &eff);
+  WearScene *s = box(ctx, 7, threads, walls, &eff);
   wear_effect_set_real(eff, "duration", duration);
   CHECK_OK(ctx, wear_scene_setup(s));
   if (s0)
@@ -118,16 +125,16 @@ int main(void) {
   /* 1. the forces of one step (the Verlet step ends with the forces at the new positions) */
   const double one = 3e-7; /* one step: below 15 % of the Rayleigh step (3.3e-6 s) */
   Snap a1, a2, a3;
-  run(1, one, 1, NULL, &a1);
-  run(2, one, 1, NULL, &a2);
-  run(3, one, 1, NULL, &a3);
+  run(1, 1, one, 1, NULL, &a1);
+  run(2, 1, one, 1, NULL, &a2);
+  run(3, 1, one, 1, NULL, &a3);
   const int64_t m = 3 * a1.n;
   int f_same = !memcmp(a1.f, a2.f, (size_t)m * sizeof(double)) &&
                !memcmp(a1.f, a3.f, (size_t)m * sizeof(double));
   int x_same = !memcmp(a1.x, a2.x, (size_t)m * sizeof(double));
   double tscale = max_abs(a1.t, m);
   double dt2 = max_diff(a1.t, a2.t, m) / tscale, dt3 = max_diff(a1.t, a3.t, m) / tscale;
-  printf("one step, 343 spheres: forces threads 2 and 3 vs 1 %s, positions %s, torques max "
+  printf("one step, 343 spheres, 3 plane walls: forces threads 2 and 3 vs 1 %s, positions %s, torques max "
          "|diff| / max |t|: %.2e (2), %.2e (3)\n",
          f_same ? "bit-identical" : "DIFFER", x_same ? "bit-identical" : "DIFFER", dt2, dt3);
   CHECK(f_same && x_same);
@@ -141,10 +148,10 @@ int main(void) {
   /* 2. trajectories: 2 vs 3 threads and a repeat, 1600 steps (4 outer steps of 400) */
   Snap b0, b2, b3, b2r, b1;
   const double dur = 400 * 3e-7;
-  run(2, dur, 4, &b0, &b2);
-  run(3, dur, 4, NULL, &b3);
-  run(2, dur, 4, NULL, &b2r);
-  run(1, dur, 4, NULL, &b1);
+  run(2, 0, dur, 4, &b0, &b2);
+  run(3, 0, dur, 4, NULL, &b3);
+  run(2, 0, dur, 4, NULL, &b2r);
+  run(1, 0, dur, 4, NULL, &b1);
   const int64_t mb = 3 * b2.n;
   int same23 = !memcmp(b2.x, b3.x, (size_t)mb * sizeof(double)) &&
                !memcmp(b2.t, b3.t, (size_t)mb * sizeof(double));
@@ -158,7 +165,7 @@ int main(void) {
   }
   printf("1600 steps: threads 2 vs 3 %s, threads 2 twice %s; vs threads 1 max |dx| %.2e m "
          "(round-off grown by the collisions); threads 2: |dP|/sum|p| %.2e, |dL|/sum|l| %.2e, "
-         "momentum magnitude fell to %.3f of its start\n",
+         "sum |p| went to %.3f times its start (the contacts are real)\n",
          same23 ? "bit-identical" : "DIFFER", same22 ? "bit-identical" : "DIFFER", dx1, dp, dl,
          b2.pscale / b0.pscale);
   CHECK(same23);
