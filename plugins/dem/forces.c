@@ -13,7 +13,8 @@
  * has them) and the pair list is translated to that order, so that the pair pass reads and
  * writes memory that is close together whatever order the caller's particles are in.  Each
  * evaluation gathers positions and velocities into that order and scatters forces and
- * torques back.
+ * torques back, unless the caller's order is about as local already (then it works in
+ * place).
  *   threads = 1: each pair adds to both particles at once, in pair order: the same
  *     operations in the same order as a loop over the caller's arrays, so bit-identical.
  *   threads > 1 (OpenMP): pass 1 over pairs (any thread) stores each pair's force and its two
@@ -165,9 +166,13 @@ typedef struct DemFast {
   int64_t n, cap_n, cap_p, npairs;
   int32_t *perm;         /* internal index -> caller's index */
   int32_t *inv;          /* caller's index -> internal index */
-  double *x, *v, *w, *f, *t; /* 3 per particle, internal order */
-  double *r, *m;
-  int32_t *mat;
+  int in_place;          /* 1: the caller's order is as local as the cell order: no copies */
+  /* the arrays the pair pass works on: the caller's (in place) or the buffers below */
+  double *x, *v, *w, *f, *t; /* 3 per particle */
+  const double *r, *m;
+  const int32_t *mat;
+  double *bx, *bv, *bw, *bf, *bt, *br, *bm; /* buffers in cell order */
+  int32_t *bmat;
   int32_t *pi, *pj;      /* pairs in internal indices */
   /* threads > 1 */
   double *pf;            /* 9 per pair: force on i, torque on i, torque on j */
@@ -184,14 +189,14 @@ void dem_forces_free(DemState *s) {
     return;
   free(F->perm);
   free(F->inv);
-  free(F->x);
-  free(F->v);
-  free(F->w);
-  free(F->f);
-  free(F->t);
-  free(F->r);
-  free(F->m);
-  free(F->mat);
+  free(F->bx);
+  free(F->bv);
+  free(F->bw);
+  free(F->bf);
+  free(F->bt);
+  free(F->br);
+  free(F->bm);
+  free(F->bmat);
   free(F->pi);
   free(F->pj);
   free(F->pf);
@@ -221,10 +226,12 @@ static int fast_build(DemState *s, const DemArrays *a) {
   const int64_t n = a->n;
   if (n > F->cap_n) {
     if (grow((void **)&F->perm, n, sizeof *F->perm) || grow((void **)&F->inv, n, sizeof *F->inv) ||
-        grow((void **)&F->x, 3 * n, sizeof *F->x) || grow((void **)&F->v, 3 * n, sizeof *F->v) ||
-        grow((void **)&F->w, 3 * n, sizeof *F->w) || grow((void **)&F->f, 3 * n, sizeof *F->f) ||
-        grow((void **)&F->t, 3 * n, sizeof *F->t) || grow((void **)&F->r, n, sizeof *F->r) ||
-        grow((void **)&F->m, n, sizeof *F->m) || grow((void **)&F->mat, n, sizeof *F->mat) ||
+        grow((void **)&F->bx, 3 * n, sizeof *F->bx) ||
+        grow((void **)&F->bv, 3 * n, sizeof *F->bv) ||
+        grow((void **)&F->bw, 3 * n, sizeof *F->bw) ||
+        grow((void **)&F->bf, 3 * n, sizeof *F->bf) ||
+        grow((void **)&F->bt, 3 * n, sizeof *F->bt) || grow((void **)&F->br, n, sizeof *F->br) ||
+        grow((void **)&F->bm, n, sizeof *F->bm) || grow((void **)&F->bmat, n, sizeof *F->bmat) ||
         grow((void **)&F->cs, n + 1, sizeof *F->cs))
       return WEAR_ERR_MEMORY;
     F->cap_n = n;
@@ -240,14 +247,28 @@ static int fast_build(DemState *s, const DemArrays *a) {
   if (k != n) /* no cells (no particles): identity */
     for (k = 0; k < n; k++)
       F->perm[k] = (int32_t)k;
+  for (k = 0; k < n; k++)
+    F->inv[F->perm[k]] = (int32_t)k;
+  const DemPairs *P = &s->pairs;
+  /* Locality: the mean index distance of the pairs in the caller's order against the cell
+   * order.  A caller whose particles are spatially sorted already (a bed written by a code
+   * that sorts, or one inserted layer by layer) is worked on in place, which saves the
+   * gather and scatter; any other order goes through the buffers. */
+  double far_caller = 0, far_cells = 0;
+  for (k = 0; k < P->n; k++) {
+    far_caller += fabs((double)P->i[k] - (double)P->j[k]);
+    far_cells += fabs((double)F->inv[P->i[k]] - (double)F->inv[P->j[k]]);
+  }
+  F->in_place = far_caller <= 1.5 * far_cells;
+  if (F->in_place)
+    for (k = 0; k < n; k++)
+      F->perm[k] = F->inv[k] = (int32_t)k;
   for (k = 0; k < n; k++) {
     const int32_t i = F->perm[k];
-    F->inv[i] = (int32_t)k;
-    F->r[k] = a->r[i];
-    F->m[k] = a->m[i];
-    F->mat[k] = a->mat[i];
+    F->br[k] = a->r[i];
+    F->bm[k] = a->m[i];
+    F->bmat[k] = a->mat[i];
   }
-  const DemPairs *P = &s->pairs;
   if (P->n > F->cap_p) {
     if (grow((void **)&F->pi, P->n, sizeof *F->pi) || grow((void **)&F->pj, P->n, sizeof *F->pj))
       return WEAR_ERR_MEMORY;
@@ -468,14 +489,35 @@ int dem_forces(DemState *s, const DemArrays *a, double dt_hist, int accumulate, 
   if (s->threads > 1 && !F->pf && fast_build(s, a))
     return WEAR_ERR_MEMORY;
   /* gather (internal order), gravity */
-  for (int64_t k = 0; k < n; k++) {
-    const int32_t i = F->perm[k];
-    for (int c = 0; c < 3; c++) {
-      F->x[3 * k + c] = a->x[3 * i + c];
-      F->v[3 * k + c] = a->v[3 * i + c];
-      F->w[3 * k + c] = a->w[3 * i + c];
-      F->f[3 * k + c] = F->m[k] * s->g[c];
-      F->t[3 * k + c] = 0;
+  F->r = F->br;
+  F->m = F->bm;
+  F->mat = F->bmat;
+  if (F->in_place) {
+    F->x = a->x;
+    F->v = a->v;
+    F->w = a->w;
+    F->f = a->f;
+    F->t = a->t;
+    for (int64_t i = 0; i < n; i++)
+      for (int c = 0; c < 3; c++) {
+        a->f[3 * i + c] = a->m[i] * s->g[c];
+        a->t[3 * i + c] = 0;
+      }
+  } else {
+    F->x = F->bx;
+    F->v = F->bv;
+    F->w = F->bw;
+    F->f = F->bf;
+    F->t = F->bt;
+    for (int64_t k = 0; k < n; k++) {
+      const int32_t i = F->perm[k];
+      for (int c = 0; c < 3; c++) {
+        F->x[3 * k + c] = a->x[3 * i + c];
+        F->v[3 * k + c] = a->v[3 * i + c];
+        F->w[3 * k + c] = a->w[3 * i + c];
+        F->f[3 * k + c] = F->m[k] * s->g[c];
+        F->t[3 * k + c] = 0;
+      }
     }
   }
   /* particle pairs */
@@ -484,7 +526,7 @@ int dem_forces(DemState *s, const DemArrays *a, double dt_hist, int accumulate, 
   else
     pairs_serial(s, F, dt_hist);
   /* scatter */
-  for (int64_t k = 0; k < n; k++) {
+  for (int64_t k = 0; k < n && !F->in_place; k++) {
     const int32_t i = F->perm[k];
     for (int c = 0; c < 3; c++) {
       a->f[3 * i + c] = F->f[3 * k + c];
