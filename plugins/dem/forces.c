@@ -30,7 +30,7 @@
 #include <omp.h>
 #endif
 
-#include "dem.h"
+#include "contact_hertz.h" /* includes dem.h (whose tail is outside its guard) */
 
 #define DEM_MAX_HITS 16
 
@@ -344,7 +344,7 @@ static inline int pair_force(const DemState *s, const DemFast *F, DemPairs *P, i
   const double mstar = F->m[i] * F->m[j] / (F->m[i] + F->m[j]);
   const DemPair *pp = &s->pair[F->mat[i] * (s->nmat + 1) + F->mat[j]];
   DemContactOut o;
-  dem_hertz(&s->model, pp, delta, rstar, mstar, nv, vc, dt_hist, P->ht + 3 * k, &o);
+  dem_hertz_inline(&s->model, pp, delta, rstar, mstar, nv, vc, dt_hist, P->ht + 3 * k, &o);
   for (int c = 0; c < 3; c++)
     Fo[c] = o.fn * nv[c] + o.ft[c];
   /* torques: r_ci x F_t on i, r_cj x (-F_t) on j; both are -a n x F_t */
