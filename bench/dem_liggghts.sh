@@ -6,7 +6,8 @@
 # Environment: BUILD (default build), OUT (default out/dem_bench: the bed and the logs, not in
 # git), PEER (the peer's input scripts; default ../shared/peers/liggghts next to the checkout),
 # TSETTLE (simulated settling time of a new bed, default 0.12 s), THREADS (ours, extra runs with
-# this many threads after the single-core ones; default none).
+# this many threads after the single-core ones; default none; OpenMP waits passively unless
+# OMP_WAIT_POLICY says otherwise: spinning threads on a shared machine cost more than they save).
 # The bed is made once (LIGGGHTS in.settle on 2 MPI ranks, ~10 min) and kept in OUT; both codes
 # start every run from its bed.data (positions, velocities, spins; no contact history).
 # Prints every run and a table of medians: particle-steps/s of each code and the ratio ours /
@@ -56,7 +57,7 @@ peer_run() { # rolling rep nsteps -> prints "loop atoms Z ke cpu"
 }
 ours_run() { # rolling threads nsteps -> prints our line, then "cpu"
   log=libwear_$1_$2_$3.log
-  OMP_NUM_THREADS=$2 WEAR_PLUGIN_PATH="$build/plugins/dem" /usr/bin/time -f "%U %S" -o "$log.time" \
+  OMP_NUM_THREADS=$2 OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive} WEAR_PLUGIN_PATH="$build/plugins/dem" /usr/bin/time -f "%U %S" -o "$log.time" \
     "$exe" bed.data "$1" "$3" "$2" > "$log"
   cat "$log"
   cpu_of "$log.time"

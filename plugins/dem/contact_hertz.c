@@ -28,5 +28,5 @@
 void dem_hertz(const DemModel *m, const DemPair *pp, double delta, double rstar, double mstar,
                const double n[3], const double vc[3], double dt_hist, double ht[3],
                DemContactOut *out) {
-  dem_hertz_inline(m, pp, delta, rstar, mstar, n, vc, dt_hist, ht, out);
+  dem_hertz_inline(m, pp, delta, rstar, mstar, n, vc, dt_hist, ht, out, 1);
 }

@@ -1,5 +1,6 @@
 /* The Hertz-Mindlin kernel of contact_hertz.c as an inline function, so that the force loop
- * (forces.c) gets it inlined; contact_hertz.c documents the model and exports dem_hertz. */
+ * (forces.c) gets it inlined; contact_hertz.c documents the model and exports dem_hertz.
+ * want_vt: compute out->vt_mag (only the surface accumulators use it). */
 #ifndef WEAR_DEM_CONTACT_HERTZ_H
 #define WEAR_DEM_CONTACT_HERTZ_H
 #include <math.h>
@@ -11,7 +12,7 @@
 static inline void dem_hertz_inline(const DemModel *m, const DemPair *pp, double delta,
                                     double rstar, double mstar, const double n[3],
                                     const double vc[3], double dt_hist, double ht[3],
-                                    DemContactOut *out) {
+                                    DemContactOut *out, int want_vt) {
 
   const double vn = dem_dot(vc, n);
   const double vt[3] = {vc[0] - vn * n[0], vc[1] - vn * n[1], vc[2] - vn * n[2]};
@@ -24,7 +25,7 @@ static inline void dem_hertz_inline(const DemModel *m, const DemPair *pp, double
     fn = 0;
   out->fn = fn;
   out->fn_el = fel;
-  out->vt_mag = sqrt(dem_dot(vt, vt));
+  out->vt_mag = want_vt ? sqrt(dem_dot(vt, vt)) : 0; /* the accumulators' slip speed */
 
   /* rotate the history onto the current tangent plane, keeping its length */
   double h2 = dem_dot(ht, ht);
@@ -43,7 +44,7 @@ static inline void dem_hertz_inline(const DemModel *m, const DemPair *pp, double
 
   const double st = 8.0 * pp->gstar * srd;
   out->st = st;
-  const double ct = TWO_SQRT_5_6 * pp->beta * sqrt(st * mstar);
+  const double ct = cn * pp->ct_cn; /* sqrt(S_t m*) = sqrt(S_n m*) sqrt(4 G* / E*) */
   const double flim = pp->mu * (fn > 0 ? fn : 0);
   double fs[3] = {-st * ht[0], -st * ht[1], -st * ht[2]};
   if (m->coulomb == DEM_COULOMB_SPRING) {

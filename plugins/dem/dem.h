@@ -37,6 +37,7 @@ typedef struct DemPair {
   double beta;   /* damping ratio, >= 0 (|ln e| / sqrt(ln^2 e + pi^2) for the EDEM map) */
   double mu;     /* static friction */
   double mur;    /* rolling friction */
+  double ct_cn;  /* sqrt(4 G* / E*): tangential over normal damping coefficient */
 } DemPair;
 
 typedef enum DemRolling {

@@ -327,8 +327,8 @@ static inline int pair_force(const DemState *s, const DemFast *F, DemPairs *P, i
     return 0;
   }
   P->touch[k] = 1;
-  const double dist = sqrt(d2);
-  const double nv[3] = {d[0] / dist, d[1] / dist, d[2] / dist};
+  const double dist = sqrt(d2), inv = 1.0 / dist;
+  const double nv[3] = {d[0] * inv, d[1] * inv, d[2] * inv};
   const double delta = sum - dist;
   const double ai = ri - 0.5 * delta, aj = rj - 0.5 * delta;
   const double *wi = F->w + 3 * i, *wj = F->w + 3 * j;
@@ -344,7 +344,7 @@ static inline int pair_force(const DemState *s, const DemFast *F, DemPairs *P, i
   const double mstar = F->m[i] * F->m[j] / (F->m[i] + F->m[j]);
   const DemPair *pp = &s->pair[F->mat[i] * (s->nmat + 1) + F->mat[j]];
   DemContactOut o;
-  dem_hertz_inline(&s->model, pp, delta, rstar, mstar, nv, vc, dt_hist, P->ht + 3 * k, &o);
+  dem_hertz_inline(&s->model, pp, delta, rstar, mstar, nv, vc, dt_hist, P->ht + 3 * k, &o, 0);
   for (int c = 0; c < 3; c++)
     Fo[c] = o.fn * nv[c] + o.ft[c];
   /* torques: r_ci x F_t on i, r_cj x (-F_t) on j; both are -a n x F_t */
@@ -386,17 +386,19 @@ static void pairs_threaded(DemState *s, DemFast *F, double dt_hist) {
 #pragma omp parallel num_threads(s->threads)
   {
 #pragma omp for schedule(static)
-    for (int64_t k = 0; k < np; k++) {
+    for (int64_t k = 0; k < np; k++) { /* a pair not touching is skipped by its flag */
       double *q = pf + 9 * k;
-      q[3] = q[4] = q[5] = q[6] = q[7] = q[8] = 0;
-      if (!pair_force(s, F, P, k, dt_hist, q, q + 3, q + 6))
-        q[0] = q[1] = q[2] = 0;
+      double t2[6] = {0, 0, 0, 0, 0, 0};
+      if (pair_force(s, F, P, k, dt_hist, q, t2, t2 + 3))
+        memcpy(q + 3, t2, sizeof t2);
     }
 #pragma omp for schedule(static)
     for (int64_t i = 0; i < n; i++) {
       double *fi = F->f + 3 * i, *ti = F->t + 3 * i;
       for (int32_t e = F->cs[i]; e < F->cs[i + 1]; e++) {
         const int32_t c = F->ce[e];
+        if (!P->touch[c > 0 ? c - 1 : -c - 1])
+          continue;
         if (c > 0) {
           const double *q = pf + 9 * (int64_t)(c - 1);
           add3(fi, q, 1.0);

@@ -188,6 +188,7 @@ int dem_pair_make(WearEffect *e, WearScene *scene, const DemMaterial *a, const D
   memset(out, 0, sizeof *out);
   out->estar = 1.0 / ((1 - a->nu * a->nu) / a->E + (1 - b->nu * b->nu) / b->E);
   out->gstar = 1.0 / ((2 - a->nu) / a->G + (2 - b->nu) / b->G);
+  out->ct_cn = sqrt(4.0 * out->gstar / out->estar); /* S_t / S_n = 8 G* / (2 E*) */
   int rc = pair_coefficient(e, scene, a, b, "restitution", 1e-6, 1.0, &out->e);
   if (!rc)
     rc = pair_coefficient(e, scene, a, b, "static_friction", 0.0, 1e3, &out->mu);
