@@ -93,7 +93,7 @@ if [ -n "$THREADS" ]; then
       oc=$(echo "$line" | tail -1)
       o0=$(ours_run epsd "$t" 0 | tail -1)
       set -- $(echo "$line" | head -1)
-      report libwear epsd "$t" "${13}" "$6" "$8" "${10}" "$oc" "$o0"
+      report libwear-t epsd "$t" "${13}" "$6" "$8" "${10}" "$oc" "$o0"
     done
   done
 fi
@@ -115,8 +115,8 @@ awk '
       ac = median(vc["liggghts " m[k] " 1"]); bc = median(vc["libwear " m[k + 1] " 1"]);
       printf "| %s / %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %s |\n", m[k], m[k + 1], a / 1e6, b / 1e6, b / a, ac / 1e6, bc / 1e6, bc / ac, median(vl["libwear " m[k + 1] " 1"])
     }
-    for (key in vw) if (key ~ /^libwear epsd/ && key !~ / 1$/) {
+    for (key in vw) if (key ~ /^libwear-t epsd/ && key !~ / 1$/) {
       split(key, q, " ");
-      printf "libwear epsd, %s threads: %.2f M/s wall (x %.2f over 1 thread in the same runs)\n", q[3], median(vw[key]) / 1e6, median(vw[key]) / median(vw["libwear epsd 1"])
+      printf "libwear epsd, %s threads: %.2f M/s wall (x %.2f over 1 thread, alternating), %.2f M/cpu-s (x %.2f)\n", q[3], median(vw[key]) / 1e6, median(vw[key]) / median(vw["libwear-t epsd 1"]), median(vc[key]) / 1e6, median(vc[key]) / median(vc["libwear-t epsd 1"])
     }
   }' "$results"
