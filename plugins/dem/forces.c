@@ -6,11 +6,36 @@
  * delta, the contact point sits a_i = R_i - delta/2 from the centre of i (and a_j from j); the
  * relative velocity at the contact point is v_i + w_i x (-a_i n) - v_j - w_j x (a_j n).  A wall
  * or surface is body j with infinite mass and radius (R* = R_i, m* = m_i) and its rigid-motion
- * velocity at the contact point. */
+ * velocity at the contact point.
+ *
+ * Speed (docs/dem_performance.md).  At every neighbour-list build the particles are put in
+ * cell order (an internal permutation: the core's arrays and indices are left as the caller
+ * has them) and the pair list is translated to that order, so that the pair pass reads and
+ * writes memory that is close together whatever order the caller's particles are in.  Each
+ * evaluation gathers positions and velocities into that order and scatters forces and
+ * torques back, unless the caller's order is about as local already (then it works in
+ * place).
+ *   threads = 1: each pair adds to both particles at once, in pair order: the same
+ *     operations in the same order as a loop over the caller's arrays, so bit-identical.
+ *   threads > 1 (OpenMP): pass 1 over pairs (any thread) stores each pair's force and its two
+ *     torques; pass 2 over particles (any thread) sums them per particle in pair order.  No
+ *     sum depends on the thread count or the schedule: bit-identical run to run and for every
+ *     thread count > 1, equal to the serial forces to round-off (the torque of a pair is
+ *     summed before it is added).  Plane walls run in the same way (per particle), surfaces
+ *     serially (their accumulators are shared by particles).
+ *
+ * Sleeping (sleep.c): the sleep flags and touched marks are indexed in the caller's order, so
+ * the cell-ordered pair pass looks them up through perm.  A pair of two sleepers is skipped
+ * (its contact history kept as is); a sleeper touched by a moving particle is marked (an
+ * atomic write under OpenMP, see dem_sleep_touch); sleepers skip walls and surfaces. */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
-#include "dem.h"
+#include "contact_hertz.h" /* includes dem.h */
 
 #define DEM_MAX_HITS 16
 
@@ -27,11 +52,71 @@ int dem_surfaces_update(DemState *s, double t) {
   return WEAR_OK;
 }
 
+/* Key order of the wall histories: (particle id, wall key, triangle). */
+static inline int key_less(const DemHist *h, int64_t a, int64_t b, int64_t c) {
+  return h->a != a ? h->a < a : h->b != b ? h->b < b : h->c < c;
+}
+
+/* First entry of the sorted wall histories with key >= (a, b, c).  The particles are visited
+ * in the caller's order, which is nearly always increasing id, so the search gallops forward
+ * from the last answer (O(1) per lookup) and starts over only when a key goes back. */
+static int64_t hist_seek(const DemHistSet *H, int64_t *cursor, int64_t a, int64_t b, int64_t c) {
+  int64_t lo = *cursor;
+  if (lo > H->n || (lo > 0 && !key_less(&H->h[lo - 1], a, b, c)))
+    lo = 0;
+  int64_t hi = lo, step = 1;
+  while (hi < H->n && key_less(&H->h[hi], a, b, c)) {
+    lo = hi + 1;
+    hi += step;
+    step *= 2;
+  }
+  if (hi > H->n)
+    hi = H->n;
+  while (lo < hi) { /* first not less in [lo, hi) */
+    int64_t mid = lo + (hi - lo) / 2;
+    if (key_less(&H->h[mid], a, b, c))
+      lo = mid + 1;
+    else
+      hi = mid;
+  }
+  *cursor = lo;
+  return lo;
+}
+
+static int hist_cmp(const void *x, const void *y) {
+  const DemHist *p = x, *q = y;
+  return key_less(p, q->a, q->b, q->c) ? -1 : key_less(q, p->a, p->b, p->c) ? 1 : 0;
+}
+
+/* Sort this step's wall histories.  They are pushed in particle order, so they are sorted
+ * already or nearly (a particle against two walls pushes keys -1 then -2): insertion sort,
+ * O(n) here, with qsort as the fallback once it moves more than 4 entries per entry. */
+static void hist_sort(DemHistSet *H) {
+  int64_t moves = 0;
+  for (int64_t k = 1; k < H->n; k++) {
+    if (!key_less(&H->h[k], H->h[k - 1].a, H->h[k - 1].b, H->h[k - 1].c))
+      continue;
+    DemHist t = H->h[k];
+    int64_t m = k;
+    while (m > 0 && key_less(&t, H->h[m - 1].a, H->h[m - 1].b, H->h[m - 1].c)) {
+      H->h[m] = H->h[m - 1];
+      m--;
+      moves++;
+    }
+    H->h[m] = t;
+    if (moves > 4 * H->n) {
+      qsort(H->h, (size_t)H->n, sizeof *H->h, hist_cmp);
+      return;
+    }
+  }
+}
+
 /* Contact of particle i with a wall-like body at point q (velocity vq, spin wq).  wall_key
  * and tri identify the history; returns the normal force for the accumulators. */
 static int wall_contact(DemState *s, const DemArrays *a, int64_t i, const double q[3],
                         double dist, const double vq[3], const double wq[3], int64_t wall_key,
-                        int64_t tri, double dt_hist, DemContactOut *out, int *fresh) {
+                        int64_t tri, double dt_hist, DemContactOut *out, int *fresh,
+                        int64_t *cursor, DemHistSet *hist_out) {
   const double *p = a->x + 3 * i;
   const double R = a->r[i];
   double n[3] = {(p[0] - q[0]) / dist, (p[1] - q[1]) / dist, (p[2] - q[2]) / dist};
@@ -46,15 +131,27 @@ static int wall_contact(DemState *s, const DemArrays *a, int64_t i, const double
     vc[k] = a->v[3 * i + k] + wxr[k] - vq[k];
   double ht[3] = {0, 0, 0};
   const int64_t id = a->id[i];
-  int64_t h = dem_hist_find(&s->hist_w, id, wall_key, tri);
+  const DemHistSet *H = &s->hist_w;
+  int64_t h = hist_seek(H, cursor, id, wall_key, tri);
+  if (h >= H->n || H->h[h].a != id || H->h[h].b != wall_key || H->h[h].c != tri)
+    h = -1;
   *fresh = h < 0;
-  if (h < 0 && tri >= 0)
-    h = dem_hist_find2(&s->hist_w, id, wall_key); /* carried across faces of one surface */
+  if (h < 0 && tri >= 0) { /* carried across faces of one surface: its first entry */
+    h = hist_seek(H, cursor, id, wall_key, INT64_MIN);
+    if (h >= H->n || H->h[h].a != id || H->h[h].b != wall_key)
+      h = -1;
+  }
   if (h >= 0)
     memcpy(ht, s->hist_w.h[h].ht, sizeof ht);
+  double hr[3] = {0, 0, 0};
+  if (h >= 0)
+    memcpy(hr, s->hist_w.h[h].hr, sizeof hr);
   const DemPair *pp = &s->pair[a->mat[i] * (s->nmat + 1) + s->nmat];
   dem_hertz(&s->model, pp, delta, R, a->m[i], n, vc, dt_hist, ht, out);
-  if (dem_hist_push(&s->hist_wn, id, wall_key, tri, ht))
+  if (s->model.rolling == DEM_ROLL_EPSD) /* wall: R* = R_i, I_r = I_i + m_i R_i^2 */
+    dem_rolling_epsd(&s->model, pp->mur, out->fn_el, out->st, R, 1.4 * a->m[i] * R * R, n, wi,
+                     wq, dt_hist, hr, a->t + 3 * i, NULL);
+  if (dem_hist_push_r(hist_out, id, wall_key, tri, ht, hr))
     return WEAR_ERR_MEMORY;
   double F[3];
   for (int k = 0; k < 3; k++)
@@ -63,95 +160,425 @@ static int wall_contact(DemState *s, const DemArrays *a, int64_t i, const double
   double tq[3];
   dem_cross(rc, out->ft, tq);
   add3(a->t + 3 * i, tq, 1.0);
-  if (s->model.rolling != DEM_ROLL_NONE)
+  if (s->model.rolling == DEM_ROLL_STANDARD || s->model.rolling == DEM_ROLL_RVD)
     dem_rolling(s->model.rolling, pp->mur, out->fn_el, ai, 0, R, wi, wq, a->t + 3 * i, NULL);
+  return WEAR_OK;
+}
+
+/* Particles in cell order and the pair list in that order. */
+typedef struct DemFast {
+  uint64_t version;      /* the pair list's version this was built for */
+  int64_t n, cap_n, cap_p, npairs;
+  int32_t *perm;         /* internal index -> caller's index */
+  int32_t *inv;          /* caller's index -> internal index */
+  int in_place;          /* 1: the caller's order is as local as the cell order: no copies */
+  /* the arrays the pair pass works on: the caller's (in place) or the buffers below */
+  double *x, *v, *w, *f, *t; /* 3 per particle */
+  const double *r, *m;
+  const int32_t *mat;
+  double *bx, *bv, *bw, *bf, *bt, *br, *bm; /* buffers in cell order */
+  int32_t *bmat;
+  int32_t *pi, *pj;      /* pairs in internal indices */
+  /* threads > 1 */
+  double *pf;            /* 9 per pair: force on i, torque on i, torque on j */
+  int32_t *cs;           /* per particle: start of its pair entries (n + 1) */
+  int32_t *ce;           /* 2 per pair: pair index, + 1, negated where the particle is j */
+  int64_t cap_ce;
+  DemHistSet *th_hist;   /* per thread: plane-wall histories of its particles */
+  int nth;
+} DemFast;
+
+void dem_forces_free(DemState *s) {
+  DemFast *F = s->fast;
+  if (!F)
+    return;
+  free(F->perm);
+  free(F->inv);
+  free(F->bx);
+  free(F->bv);
+  free(F->bw);
+  free(F->bf);
+  free(F->bt);
+  free(F->br);
+  free(F->bm);
+  free(F->bmat);
+  free(F->pi);
+  free(F->pj);
+  free(F->pf);
+  free(F->cs);
+  free(F->ce);
+  for (int t = 0; t < F->nth; t++)
+    dem_hist_free(&F->th_hist[t]);
+  free(F->th_hist);
+  free(F);
+  s->fast = NULL;
+}
+
+static int grow(void **p, int64_t count, size_t size) {
+  void *g = realloc(*p, (size_t)(count > 0 ? count : 1) * size);
+  if (!g)
+    return WEAR_ERR_MEMORY;
+  *p = g;
+  return WEAR_OK;
+}
+
+/* After a neighbour-list build: the cell order, the constant per-particle data in it, the
+ * pair list in internal indices and (threads > 1) each particle's pair entries. */
+static int fast_build(DemState *s, const DemArrays *a) {
+  if (!s->fast && !(s->fast = calloc(1, sizeof *s->fast)))
+    return WEAR_ERR_MEMORY;
+  DemFast *F = s->fast;
+  const int64_t n = a->n;
+  if (n > F->cap_n) {
+    if (grow((void **)&F->perm, n, sizeof *F->perm) || grow((void **)&F->inv, n, sizeof *F->inv) ||
+        grow((void **)&F->bx, 3 * n, sizeof *F->bx) ||
+        grow((void **)&F->bv, 3 * n, sizeof *F->bv) ||
+        grow((void **)&F->bw, 3 * n, sizeof *F->bw) ||
+        grow((void **)&F->bf, 3 * n, sizeof *F->bf) ||
+        grow((void **)&F->bt, 3 * n, sizeof *F->bt) || grow((void **)&F->br, n, sizeof *F->br) ||
+        grow((void **)&F->bm, n, sizeof *F->bm) || grow((void **)&F->bmat, n, sizeof *F->bmat) ||
+        grow((void **)&F->cs, n + 1, sizeof *F->cs))
+      return WEAR_ERR_MEMORY;
+    F->cap_n = n;
+  }
+  F->n = n;
+  /* cell order: the cells' lists as the pair build walked them */
+  const DemCells *c = &s->cells;
+  int64_t k = 0;
+  if (c->head && n > 0 && c->cap_n >= n)
+    for (int64_t cell = 0; cell < c->ncells; cell++)
+      for (int32_t i = c->head[cell]; i >= 0; i = c->next[i])
+        F->perm[k++] = i;
+  if (k != n) /* no cells (no particles): identity */
+    for (k = 0; k < n; k++)
+      F->perm[k] = (int32_t)k;
+  for (k = 0; k < n; k++)
+    F->inv[F->perm[k]] = (int32_t)k;
+  const DemPairs *P = &s->pairs;
+  /* Locality: the mean index distance of the pairs in the caller's order against the cell
+   * order.  A caller whose particles are spatially sorted already (a bed written by a code
+   * that sorts, or one inserted layer by layer) is worked on in place, which saves the
+   * gather and scatter; any other order goes through the buffers. */
+  double far_caller = 0, far_cells = 0;
+  for (k = 0; k < P->n; k++) {
+    far_caller += fabs((double)P->i[k] - (double)P->j[k]);
+    far_cells += fabs((double)F->inv[P->i[k]] - (double)F->inv[P->j[k]]);
+  }
+  F->in_place = far_caller <= 1.5 * far_cells;
+  if (F->in_place)
+    for (k = 0; k < n; k++)
+      F->perm[k] = F->inv[k] = (int32_t)k;
+  for (k = 0; k < n; k++) {
+    const int32_t i = F->perm[k];
+    F->br[k] = a->r[i];
+    F->bm[k] = a->m[i];
+    F->bmat[k] = a->mat[i];
+  }
+  if (P->n > F->cap_p) {
+    if (grow((void **)&F->pi, P->n, sizeof *F->pi) || grow((void **)&F->pj, P->n, sizeof *F->pj))
+      return WEAR_ERR_MEMORY;
+    F->cap_p = P->n;
+    free(F->pf); /* sized on demand below */
+    F->pf = NULL;
+  }
+  F->npairs = P->n;
+  for (k = 0; k < P->n; k++) {
+    F->pi[k] = F->inv[P->i[k]];
+    F->pj[k] = F->inv[P->j[k]];
+  }
+  if (s->threads > 1) {
+    if (!F->pf && grow((void **)&F->pf, 9 * F->cap_p, sizeof *F->pf))
+      return WEAR_ERR_MEMORY;
+    if (2 * P->n > F->cap_ce) {
+      if (grow((void **)&F->ce, 2 * P->n, sizeof *F->ce))
+        return WEAR_ERR_MEMORY;
+      F->cap_ce = 2 * P->n;
+    }
+    /* counting sort by particle; ascending pair index within each particle's entries */
+    memset(F->cs, 0, (size_t)(n + 1) * sizeof *F->cs);
+    for (k = 0; k < P->n; k++) {
+      F->cs[F->pi[k] + 1]++;
+      F->cs[F->pj[k] + 1]++;
+    }
+    for (k = 0; k < n; k++)
+      F->cs[k + 1] += F->cs[k];
+    for (k = 0; k < P->n; k++) {
+      F->ce[F->cs[F->pi[k]]++] = (int32_t)(k + 1);
+      F->ce[F->cs[F->pj[k]]++] = (int32_t)(-(k + 1));
+    }
+    for (k = n; k > 0; k--)
+      F->cs[k] = F->cs[k - 1];
+    F->cs[0] = 0;
+  }
+  F->version = P->version;
+  return WEAR_OK;
+}
+
+/* One particle pair: the force on i (-F on j) and the torques added to ti and tj.  Returns 0
+ * when the pair does not touch (its history is cleared). */
+static inline int pair_force(const DemState *s, const DemFast *F, DemPairs *P, int64_t k,
+                             double dt_hist, double Fo[3], double *ti, double *tj) {
+  const int32_t i = F->pi[k], j = F->pj[k];
+  const double *xi = F->x + 3 * i, *xj = F->x + 3 * j;
+  const double d[3] = {xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]};
+  const double ri = F->r[i], rj = F->r[j], sum = ri + rj;
+  const double d2 = dem_dot(d, d);
+  if (d2 >= sum * sum) {
+    if (P->touch[k]) {
+      P->touch[k] = 0;
+      P->ht[3 * k] = P->ht[3 * k + 1] = P->ht[3 * k + 2] = 0;
+      P->hr[3 * k] = P->hr[3 * k + 1] = P->hr[3 * k + 2] = 0;
+    }
+    return 0;
+  }
+  P->touch[k] = 1;
+  const double dist = sqrt(d2), inv = 1.0 / dist;
+  const double nv[3] = {d[0] * inv, d[1] * inv, d[2] * inv};
+  const double delta = sum - dist;
+  const double ai = ri - 0.5 * delta, aj = rj - 0.5 * delta;
+  const double *wi = F->w + 3 * i, *wj = F->w + 3 * j;
+  const double rci[3] = {-ai * nv[0], -ai * nv[1], -ai * nv[2]};
+  const double rcj[3] = {aj * nv[0], aj * nv[1], aj * nv[2]};
+  double ui[3], uj[3];
+  dem_cross(wi, rci, ui);
+  dem_cross(wj, rcj, uj);
+  double vc[3];
+  for (int c = 0; c < 3; c++)
+    vc[c] = F->v[3 * i + c] + ui[c] - F->v[3 * j + c] - uj[c];
+  const double rstar = ri * rj / sum;
+  const double mstar = F->m[i] * F->m[j] / (F->m[i] + F->m[j]);
+  const DemPair *pp = &s->pair[F->mat[i] * (s->nmat + 1) + F->mat[j]];
+  DemContactOut o;
+  dem_hertz_inline(&s->model, pp, delta, rstar, mstar, nv, vc, dt_hist, P->ht + 3 * k, &o, 0);
+  for (int c = 0; c < 3; c++)
+    Fo[c] = o.fn * nv[c] + o.ft[c];
+  /* torques: r_ci x F_t on i, r_cj x (-F_t) on j; both are -a n x F_t */
+  double nxf[3];
+  dem_cross(nv, o.ft, nxf);
+  add3(ti, nxf, -ai);
+  add3(tj, nxf, -aj);
+  if (s->model.rolling == DEM_ROLL_EPSD) {
+    double ir = 0;
+    if (s->model.roll_damping > 0) { /* I_i + m_i R_i^2 = 7/5 m_i R_i^2 per body, in series */
+      double ki = 1.4 * F->m[i] * ri * ri, kj = 1.4 * F->m[j] * rj * rj;
+      ir = ki * kj / (ki + kj);
+    }
+    dem_rolling_epsd(&s->model, pp->mur, o.fn_el, o.st, rstar, ir, nv, wi, wj, dt_hist,
+                     P->hr + 3 * k, ti, tj);
+  } else if (s->model.rolling != DEM_ROLL_NONE)
+    dem_rolling(s->model.rolling, pp->mur, o.fn_el, ai, aj, rstar, wi, wj, ti, tj);
+  return 1;
+}
+
+/* Sleep flags of a pair (caller's order, through perm): 2 both asleep, 1 one of them
+ * (marks the sleeper when the other moves fast enough and they touch), 0 none. */
+static inline int pair_sleep(const uint8_t *asleep, const DemFast *F, int32_t i, int32_t j) {
+  return asleep[F->perm[i]] + asleep[F->perm[j]];
+}
+
+static void pairs_serial(DemState *s, const DemArrays *a, DemFast *F, double dt_hist) {
+  DemPairs *P = &s->pairs;
+  const uint8_t *asleep = s->sleep.n ? s->sleep.flag : NULL;
+  for (int64_t k = 0; k < F->npairs; k++) {
+    const int32_t i = F->pi[k], j = F->pj[k];
+    const int sl = asleep ? pair_sleep(asleep, F, i, j) : 0;
+    if (sl == 2) /* two sleepers: frozen, their contact kept as is */
+      continue;
+    double Fo[3];
+    /* forces and torques live in separate arrays, so adding the torques inside pair_force
+     * before the forces leaves every sum in the order of a loop over the caller's arrays */
+    if (!pair_force(s, F, P, k, dt_hist, Fo, F->t + 3 * i, F->t + 3 * j))
+      continue;
+    if (sl) /* a moving particle touching a sleeper wakes it */
+      dem_sleep_touch(s, a, F->perm[i], F->perm[j]);
+    add3(F->f + 3 * i, Fo, 1.0);
+    add3(F->f + 3 * j, Fo, -1.0);
+  }
+}
+
+static void pairs_threaded(DemState *s, const DemArrays *a, DemFast *F, double dt_hist) {
+  DemPairs *P = &s->pairs;
+  const int64_t np = F->npairs, n = F->n;
+  double *pf = F->pf;
+  const uint8_t *asleep = s->sleep.n ? s->sleep.flag : NULL;
+#pragma omp parallel num_threads(s->threads)
+  {
+#pragma omp for schedule(static)
+    for (int64_t k = 0; k < np; k++) { /* a pair not touching is skipped by its flag */
+      double *q = pf + 9 * k;
+      const int sl = asleep ? pair_sleep(asleep, F, F->pi[k], F->pj[k]) : 0;
+      if (sl == 2) { /* two sleepers: no force (pass 2 may see their kept touch flag) */
+        memset(q, 0, 9 * sizeof *q);
+        continue;
+      }
+      double t2[6] = {0, 0, 0, 0, 0, 0};
+      if (pair_force(s, F, P, k, dt_hist, q, t2, t2 + 3)) {
+        memcpy(q + 3, t2, sizeof t2);
+        if (sl) /* touched marks: atomic writes (dem_sleep_touch) */
+          dem_sleep_touch(s, a, F->perm[F->pi[k]], F->perm[F->pj[k]]);
+      }
+    }
+#pragma omp for schedule(static)
+    for (int64_t i = 0; i < n; i++) {
+      double *fi = F->f + 3 * i, *ti = F->t + 3 * i;
+      for (int32_t e = F->cs[i]; e < F->cs[i + 1]; e++) {
+        const int32_t c = F->ce[e];
+        if (!P->touch[c > 0 ? c - 1 : -c - 1])
+          continue;
+        if (c > 0) {
+          const double *q = pf + 9 * (int64_t)(c - 1);
+          add3(fi, q, 1.0);
+          add3(ti, q + 3, 1.0);
+        } else {
+          const double *q = pf + 9 * (int64_t)(-c - 1);
+          add3(fi, q, -1.0);
+          add3(ti, q + 6, 1.0);
+        }
+      }
+    }
+  }
+}
+
+/* Plane walls of particle i (caller's index); histories into hist_out. */
+static int planes_of(DemState *s, const DemArrays *a, int64_t i, double dt_hist,
+                     int64_t *cursor, DemHistSet *hist_out) {
+  static const double zero[3] = {0, 0, 0};
+  const double *p = a->x + 3 * i;
+  const double R = a->r[i];
+  for (int w = 0; w < s->nplanes; w++) {
+    const DemPlane *pl = &s->planes[w];
+    double d[3] = {p[0] - pl->p[0], p[1] - pl->p[1], p[2] - pl->p[2]};
+    double h = dem_dot(d, pl->n);
+    if (fabs(h) >= R || h == 0)
+      continue;
+    double q[3] = {p[0] - h * pl->n[0], p[1] - h * pl->n[1], p[2] - h * pl->n[2]};
+    DemContactOut o;
+    int fresh;
+    if (wall_contact(s, a, i, q, fabs(h), zero, zero, -1 - (int64_t)w, -1, dt_hist, &o, &fresh,
+                     cursor, hist_out))
+      return WEAR_ERR_MEMORY;
+  }
+  return WEAR_OK;
+}
+
+/* threads > 1 and no surfaces: each thread takes a contiguous range of particles and its own
+ * history buffer; the buffers joined in thread order are the serial push order, so the
+ * result is the serial one bit for bit. */
+static int planes_threaded(DemState *s, const DemArrays *a, double dt_hist) {
+  DemFast *F = s->fast;
+  const int T = s->threads;
+  if (F->nth < T) {
+    DemHistSet *g = realloc(F->th_hist, (size_t)T * sizeof *g);
+    if (!g)
+      return WEAR_ERR_MEMORY;
+    memset(g + F->nth, 0, (size_t)(T - F->nth) * sizeof *g);
+    F->th_hist = g;
+    F->nth = T;
+  }
+  const int64_t n = a->n;
+  const uint8_t *asleep = s->sleep.n ? s->sleep.flag : NULL;
+  int err = 0, used = 1;
+#pragma omp parallel num_threads(T) reduction(| : err)
+  {
+    int t = 0, nt = 1;
+#ifdef _OPENMP
+    t = omp_get_thread_num();
+    nt = omp_get_num_threads();
+#endif
+#pragma omp single
+    used = nt;
+    DemHistSet *H = &F->th_hist[t];
+    H->n = 0;
+    int64_t cursor = 0;
+    for (int64_t i = n * t / nt; i < n * (t + 1) / nt && !err; i++)
+      if (!asleep || !asleep[i]) /* a sleeper feels nothing (it is held in place) */
+        err |= planes_of(s, a, i, dt_hist, &cursor, H);
+  }
+  if (err)
+    return WEAR_ERR_MEMORY;
+  int64_t total = 0;
+  for (int t = 0; t < used; t++)
+    total += F->th_hist[t].n;
+  if (dem_hist_reserve(&s->hist_wn, total))
+    return WEAR_ERR_MEMORY;
+  s->hist_wn.n = 0;
+  for (int t = 0; t < used; t++) {
+    memcpy(s->hist_wn.h + s->hist_wn.n, F->th_hist[t].h, (size_t)F->th_hist[t].n * sizeof(DemHist));
+    s->hist_wn.n += F->th_hist[t].n;
+  }
   return WEAR_OK;
 }
 
 int dem_forces(DemState *s, const DemArrays *a, double dt_hist, int accumulate, double dt_acc) {
   const int64_t n = a->n;
-  for (int64_t i = 0; i < n; i++)
-    for (int k = 0; k < 3; k++) {
-      a->f[3 * i + k] = a->m[i] * s->g[k];
-      a->t[3 * i + k] = 0;
-    }
-  /* particle pairs */
-  const int nm1 = s->nmat + 1;
-  DemPairs *P = &s->pairs;
-  const uint8_t *asleep = s->sleep.n ? s->sleep.flag : NULL;
-  for (int64_t k = 0; k < P->n; k++) {
-    const int32_t i = P->i[k], j = P->j[k];
-    if (asleep && asleep[i] && asleep[j]) /* two sleepers: frozen, their contact kept as is */
-      continue;
-    const double *xi = a->x + 3 * i, *xj = a->x + 3 * j;
-    double d[3] = {xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]};
-    const double ri = a->r[i], rj = a->r[j], sum = ri + rj;
-    double d2 = dem_dot(d, d);
-    if (d2 >= sum * sum) {
-      if (P->touch[k]) {
-        P->touch[k] = 0;
-        P->ht[3 * k] = P->ht[3 * k + 1] = P->ht[3 * k + 2] = 0;
+  if (!s->fast || s->fast->version != s->pairs.version || s->fast->n != n) {
+    if (fast_build(s, a))
+      return WEAR_ERR_MEMORY;
+  }
+  DemFast *F = s->fast;
+  if (s->threads > 1 && !F->pf && fast_build(s, a))
+    return WEAR_ERR_MEMORY;
+  /* gather (internal order), gravity */
+  F->r = F->br;
+  F->m = F->bm;
+  F->mat = F->bmat;
+  if (F->in_place) {
+    F->x = a->x;
+    F->v = a->v;
+    F->w = a->w;
+    F->f = a->f;
+    F->t = a->t;
+    for (int64_t i = 0; i < n; i++)
+      for (int c = 0; c < 3; c++) {
+        a->f[3 * i + c] = a->m[i] * s->g[c];
+        a->t[3 * i + c] = 0;
       }
-      continue;
+  } else {
+    F->x = F->bx;
+    F->v = F->bv;
+    F->w = F->bw;
+    F->f = F->bf;
+    F->t = F->bt;
+    for (int64_t k = 0; k < n; k++) {
+      const int32_t i = F->perm[k];
+      for (int c = 0; c < 3; c++) {
+        F->x[3 * k + c] = a->x[3 * i + c];
+        F->v[3 * k + c] = a->v[3 * i + c];
+        F->w[3 * k + c] = a->w[3 * i + c];
+        F->f[3 * k + c] = F->m[k] * s->g[c];
+        F->t[3 * k + c] = 0;
+      }
     }
-    P->touch[k] = 1;
-    if (asleep && asleep[i] != asleep[j]) /* a moving particle touching a sleeper wakes it */
-      dem_sleep_touch(s, a, i, j);
-    double dist = sqrt(d2);
-    double nv[3] = {d[0] / dist, d[1] / dist, d[2] / dist};
-    double delta = sum - dist;
-    double ai = ri - 0.5 * delta, aj = rj - 0.5 * delta;
-    const double *wi = a->w + 3 * i, *wj = a->w + 3 * j;
-    double rci[3] = {-ai * nv[0], -ai * nv[1], -ai * nv[2]};
-    double rcj[3] = {aj * nv[0], aj * nv[1], aj * nv[2]};
-    double ui[3], uj[3];
-    dem_cross(wi, rci, ui);
-    dem_cross(wj, rcj, uj);
-    double vc[3];
-    for (int c = 0; c < 3; c++)
-      vc[c] = a->v[3 * i + c] + ui[c] - a->v[3 * j + c] - uj[c];
-    const double rstar = ri * rj / sum;
-    const double mstar = a->m[i] * a->m[j] / (a->m[i] + a->m[j]);
-    const DemPair *pp = &s->pair[a->mat[i] * nm1 + a->mat[j]];
-    DemContactOut o;
-    dem_hertz(&s->model, pp, delta, rstar, mstar, nv, vc, dt_hist, P->ht + 3 * k, &o);
-    double F[3];
-    for (int c = 0; c < 3; c++)
-      F[c] = o.fn * nv[c] + o.ft[c];
-    add3(a->f + 3 * i, F, 1.0);
-    add3(a->f + 3 * j, F, -1.0);
-    /* torques: r_ci x F_t on i, r_cj x (-F_t) on j; both are -a n x F_t */
-    double nxf[3];
-    dem_cross(nv, o.ft, nxf);
-    add3(a->t + 3 * i, nxf, -ai);
-    add3(a->t + 3 * j, nxf, -aj);
-    if (s->model.rolling != DEM_ROLL_NONE)
-      dem_rolling(s->model.rolling, pp->mur, o.fn_el, ai, aj, rstar, wi, wj, a->t + 3 * i,
-                  a->t + 3 * j);
+  }
+  /* particle pairs */
+  if (s->threads > 1)
+    pairs_threaded(s, a, F, dt_hist);
+  else
+    pairs_serial(s, a, F, dt_hist);
+  /* scatter */
+  for (int64_t k = 0; k < n && !F->in_place; k++) {
+    const int32_t i = F->perm[k];
+    for (int c = 0; c < 3; c++) {
+      a->f[3 * i + c] = F->f[3 * k + c];
+      a->t[3 * i + c] = F->t[3 * k + c];
+    }
   }
   /* walls and surfaces */
   s->hist_wn.n = 0;
+  int64_t cursor = 0;
   int64_t tool_contacts = 0;
   double tool_force[3] = {0, 0, 0};
-  static const double zero[3] = {0, 0, 0};
-  for (int64_t i = 0; i < n; i++) {
+  const int planes_done = s->threads > 1 && s->nsurf == 0;
+  if (planes_done && planes_threaded(s, a, dt_hist))
+    return WEAR_ERR_MEMORY;
+  const uint8_t *asleep = s->sleep.n ? s->sleep.flag : NULL;
+  for (int64_t i = 0; i < n && !planes_done; i++) {
     if (asleep && asleep[i]) /* a sleeper feels nothing (it is held in place) */
       continue;
     const double *p = a->x + 3 * i;
     const double R = a->r[i];
-    for (int w = 0; w < s->nplanes; w++) {
-      const DemPlane *pl = &s->planes[w];
-      double d[3] = {p[0] - pl->p[0], p[1] - pl->p[1], p[2] - pl->p[2]};
-      double h = dem_dot(d, pl->n);
-      if (fabs(h) >= R || h == 0)
-        continue;
-      double q[3] = {p[0] - h * pl->n[0], p[1] - h * pl->n[1], p[2] - h * pl->n[2]};
-      DemContactOut o;
-      int fresh;
-      if (wall_contact(s, a, i, q, fabs(h), zero, zero, -1 - (int64_t)w, -1, dt_hist, &o,
-                       &fresh))
-        return WEAR_ERR_MEMORY;
-    }
+    if (planes_of(s, a, i, dt_hist, &cursor, &s->hist_wn))
+      return WEAR_ERR_MEMORY;
     if (s->nsurf == 0 || s->mc.start[i] == s->mc.start[i + 1])
       continue;
     DemMeshHit hits[DEM_MAX_HITS];
@@ -169,7 +596,7 @@ int dem_forces(DemState *s, const DemArrays *a, double dt_hist, int accumulate, 
       int fresh;
       double f_before[3] = {a->f[3 * i], a->f[3 * i + 1], a->f[3 * i + 2]};
       if (wall_contact(s, a, i, hits[k].q, hits[k].dist, vq, S->w, hits[k].surf,
-                       hits[k].tri, dt_hist, &o, &fresh))
+                       hits[k].tri, dt_hist, &o, &fresh, &cursor, &s->hist_wn))
         return WEAR_ERR_MEMORY;
       if (accumulate && hits[k].surf == s->tool) {
         tool_contacts++;
@@ -194,7 +621,7 @@ int dem_forces(DemState *s, const DemArrays *a, double dt_hist, int accumulate, 
   DemHistSet tmp = s->hist_w;
   s->hist_w = s->hist_wn;
   s->hist_wn = tmp;
-  dem_hist_sort(&s->hist_w);
+  hist_sort(&s->hist_w);
   if (accumulate) {
     add3(s->acc.force, tool_force, 1.0);
     s->acc.contacts += (double)tool_contacts;

@@ -10,6 +10,8 @@ dem_tests = {
   'hard': 'test_dem_hard.c',
   'bin_contact_force': 'test_dem_bin_contact_force.c',
   'window_sleep': 'test_dem_window_sleep.c',
+  'epsd': 'test_dem_epsd.c',
+  'threads': 'test_dem_threads.c',
 }
 foreach name, src : dem_tests
   if not fs.exists(src)
