@@ -12,6 +12,7 @@ dem_tests = {
   'window_sleep': 'test_dem_window_sleep.c',
   'epsd': 'test_dem_epsd.c',
   'threads': 'test_dem_threads.c',
+  'sleep_threads': 'test_dem_sleep_threads.c',
 }
 foreach name, src : dem_tests
   if not fs.exists(src)
