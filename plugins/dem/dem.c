@@ -611,7 +611,7 @@ static int dem_checkpoint(WearEffect *e, void *state, WearBlob *out) {
     rc = wear_blob_append(out, pp->h, (size_t)pp->n * sizeof *pp->h);
   if (!rc && s->hist_w.n)
     rc = wear_blob_append(out, s->hist_w.h, (size_t)s->hist_w.n * sizeof *s->hist_w.h);
-  if (!rc) /* optional tail: the sleepers touched in the last outer step (particle indices) */
+  if (!rc) /* optional tail: the sleepers touched in the last outer step (particle ids) */
     rc = dem_sleep_checkpoint(&s->sleep, out);
   return rc;
 }
@@ -648,15 +648,19 @@ static int dem_restore(WearEffect *e, void *state, const void *data, size_t n) {
     s->x_ref = g;
     s->cap_ref = h.n_ref;
   }
-  memcpy(s->x_ref, p, (size_t)h.n_ref * 3 * sizeof(double));
+  if (h.n_ref)
+    memcpy(s->x_ref, p, (size_t)h.n_ref * 3 * sizeof(double));
   p += (size_t)h.n_ref * 3 * sizeof(double);
   s->n_ref = h.n_ref;
   if (dem_hist_reserve(&s->hist_pp, h.npp) || dem_hist_reserve(&s->hist_w, h.nw))
     return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory restoring the DEM");
-  memcpy(s->hist_pp.h, p, (size_t)h.npp * sizeof(DemHist));
+  /* empty sets may have no buffer (all asleep: no wall contacts); memcpy wants non-null */
+  if (h.npp)
+    memcpy(s->hist_pp.h, p, (size_t)h.npp * sizeof(DemHist));
   s->hist_pp.n = h.npp;
   p += (size_t)h.npp * sizeof(DemHist);
-  memcpy(s->hist_w.h, p, (size_t)h.nw * sizeof(DemHist));
+  if (h.nw)
+    memcpy(s->hist_w.h, p, (size_t)h.nw * sizeof(DemHist));
   s->hist_w.n = h.nw;
   p += (size_t)h.nw * sizeof(DemHist);
   if (dem_sleep_restore(&s->sleep, p, tail))

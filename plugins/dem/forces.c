@@ -503,6 +503,8 @@ static int planes_threaded(DemState *s, const DemArrays *a, double dt_hist) {
     return WEAR_ERR_MEMORY;
   s->hist_wn.n = 0;
   for (int t = 0; t < used; t++) {
+    if (F->th_hist[t].n == 0) /* its buffer may be NULL: memcpy wants non-null pointers */
+      continue;
     memcpy(s->hist_wn.h + s->hist_wn.n, F->th_hist[t].h, (size_t)F->th_hist[t].n * sizeof(DemHist));
     s->hist_wn.n += F->th_hist[t].n;
   }

@@ -191,7 +191,8 @@ int dem_sleep_keep_touches(DemSleep *z, const DemArrays *a) {
     }
     z->ids[z->nids++] = a->id[i];
   }
-  qsort(z->ids, (size_t)z->nids, sizeof *z->ids, cmp_id);
+  if (z->nids) /* ids stays NULL until a touch (qsort wants a non-null pointer) */
+    qsort(z->ids, (size_t)z->nids, sizeof *z->ids, cmp_id);
   return WEAR_OK;
 }
 
