@@ -24,9 +24,14 @@ static const WearParamSpec params[] = {
   {"gravity_x", WEAR_PARAM_REAL, "m/s^2", 0, NULL, -1e4, 1e4, 0, 0, NULL, "gravity, x"},
   {"gravity_y", WEAR_PARAM_REAL, "m/s^2", 0, NULL, -1e4, 1e4, 0, 0, NULL, "gravity, y"},
   {"gravity_z", WEAR_PARAM_REAL, "m/s^2", -9.81, NULL, -1e4, 1e4, 0, 0, NULL, "gravity, z"},
-  {"rolling", WEAR_PARAM_STRING, "", 0, "standard", 0, 0, 0, 0, "standard|rvd|none",
+  {"rolling", WEAR_PARAM_STRING, "", 0, "standard", 0, 0, 0, 0, "standard|rvd|epsd|none",
    "rolling friction: EDEM standard (type A, torque -mu_r F_n R_i w_i/|w_i|), rvd (EDEM "
-   "relative velocity dependent = LIGGGHTS cdt, -mu_r F_n R* w_rel/|w_rel|) or none"},
+   "relative velocity dependent = LIGGGHTS cdt, -mu_r F_n R* w_rel/|w_rel|), epsd (EDEM type "
+   "C = LIGGGHTS epsd2: spring k_r = S_t R*^2 capped at mu_r F_n R*, dashpot rolling_damping) "
+   "or none"},
+  {"rolling_damping", WEAR_PARAM_REAL, "1", 0, NULL, 0, 10, 0, 0, NULL,
+   "epsd only: rolling viscous damping ratio eta_r, torque -2 eta_r sqrt(I_r k_r) w_t while "
+   "the spring is below its cap (0: none, as LIGGGHTS epsd2)"},
   {"coulomb", WEAR_PARAM_STRING, "", 0, "total", 0, 0, 0, 0, "spring|total",
    "Coulomb test on spring + damping (total, LAMMPS / Chrono: |F_t| <= mu F_n always) or on "
    "the spring only, damping dropped while sliding (spring, LIGGGHTS: the first step of a "
@@ -53,6 +58,10 @@ static const WearParamSpec params[] = {
   {"domain", WEAR_PARAM_STRING, "m", 0, "", 0, 0, 0, 0, NULL,
    "'xlo, ylo, zlo, xhi, yhi, zhi': particles leaving it are removed after the outer step, "
    "counted and warned about (empty: no limit)"},
+  {"threads", WEAR_PARAM_INT, "1", 1, NULL, 1, 256, 0, 0, NULL,
+   "OpenMP threads of the force loop (pairs and plane walls; surfaces stay serial).  1: "
+   "serial, the same scene gives bit-identical results; more: bit-identical from run to run "
+   "and for any thread count > 1, forces equal to the serial ones, torques to round-off"},
   {"series", WEAR_PARAM_STRING, "", 0, "dem", 0, 0, 0, 0, NULL,
    "time series: draft force, contacts on the tool, kinetic energy, ... per outer step"},
   {"sleep_distance", WEAR_PARAM_REAL, "m", 0, NULL, 0, 1e3, 0, 0, NULL,
@@ -86,6 +95,7 @@ static void state_free(void *p) {
     free(s->surfs[k].x_ref);
   }
   free(s->surfs);
+  dem_forces_free(s);
   dem_cells_free(&s->cells);
   dem_pairs_free(&s->pairs);
   dem_mesh_candidates_free(&s->mc);
@@ -192,7 +202,10 @@ static int dem_setup(WearEffect *e, void *state, WearScene *scene) {
   const char *roll = wear_effect_string(e, "rolling");
   s->model.rolling = !strcmp(roll, "standard") ? DEM_ROLL_STANDARD
                      : !strcmp(roll, "rvd")    ? DEM_ROLL_RVD
+                     : !strcmp(roll, "epsd")   ? DEM_ROLL_EPSD
                                                : DEM_ROLL_NONE;
+  s->model.roll_damping = wear_effect_real(e, "rolling_damping");
+  s->threads = (int)wear_effect_int(e, "threads");
   s->model.coulomb =
       !strcmp(wear_effect_string(e, "coulomb"), "total") ? DEM_COULOMB_TOTAL : DEM_COULOMB_SPRING;
   s->model.clamp = wear_effect_bool(e, "clamp_attractive");
@@ -588,7 +601,7 @@ static int dem_checkpoint(WearEffect *e, void *state, WearBlob *out) {
   DemState *s = state;
   /* the pair histories by particle id, as saved at the end of the last outer step */
   const DemHistSet *pp = &s->hist_pp;
-  DemCkHeader h = {DEM_CK_MAGIC, 1, s->time, s->dt, s->dt_limit, s->skin, s->t_ref,
+  DemCkHeader h = {DEM_CK_MAGIC, 2, s->time, s->dt, s->dt_limit, s->skin, s->t_ref,
                    s->steps, s->rebuilds, s->escaped, s->n_ref, pp->n, s->hist_w.n,
                    s->forces_valid};
   int rc = wear_blob_append(out, &h, sizeof h);
@@ -598,7 +611,7 @@ static int dem_checkpoint(WearEffect *e, void *state, WearBlob *out) {
     rc = wear_blob_append(out, pp->h, (size_t)pp->n * sizeof *pp->h);
   if (!rc && s->hist_w.n)
     rc = wear_blob_append(out, s->hist_w.h, (size_t)s->hist_w.n * sizeof *s->hist_w.h);
-  if (!rc) /* optional tail: the sleepers touched in the last outer step (particle indices) */
+  if (!rc) /* optional tail: the sleepers touched in the last outer step (particle ids) */
     rc = dem_sleep_checkpoint(&s->sleep, out);
   return rc;
 }
@@ -612,11 +625,12 @@ static int dem_restore(WearEffect *e, void *state, const void *data, size_t n) {
   memcpy(&h, data, sizeof h);
   size_t want = sizeof h + (size_t)h.n_ref * 3 * sizeof(double) +
                 (size_t)(h.npp + h.nw) * sizeof(DemHist);
+  /* version 2 (rolling histories in DemHist), then the optional sleep tail */
   size_t tail = n > want ? n - want : 0;
-  if (h.magic != DEM_CK_MAGIC || h.version != 1 || h.n_ref < 0 || h.npp < 0 || h.nw < 0 ||
+  if (h.magic != DEM_CK_MAGIC || h.version != 2 || h.n_ref < 0 || h.npp < 0 || h.nw < 0 ||
       n < want)
     return wear_effect_error(e, WEAR_ERR_FORMAT,
-                             "checkpoint state: %zu bytes, not a DEM state of version 1", n);
+                             "checkpoint state: %zu bytes, not a DEM state of version 2", n);
   const char *p = (const char *)data + sizeof h;
   s->time = h.time;
   s->dt = h.dt;
@@ -634,15 +648,19 @@ static int dem_restore(WearEffect *e, void *state, const void *data, size_t n) {
     s->x_ref = g;
     s->cap_ref = h.n_ref;
   }
-  memcpy(s->x_ref, p, (size_t)h.n_ref * 3 * sizeof(double));
+  if (h.n_ref)
+    memcpy(s->x_ref, p, (size_t)h.n_ref * 3 * sizeof(double));
   p += (size_t)h.n_ref * 3 * sizeof(double);
   s->n_ref = h.n_ref;
   if (dem_hist_reserve(&s->hist_pp, h.npp) || dem_hist_reserve(&s->hist_w, h.nw))
     return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory restoring the DEM");
-  memcpy(s->hist_pp.h, p, (size_t)h.npp * sizeof(DemHist));
+  /* empty sets may have no buffer (all asleep: no wall contacts); memcpy wants non-null */
+  if (h.npp)
+    memcpy(s->hist_pp.h, p, (size_t)h.npp * sizeof(DemHist));
   s->hist_pp.n = h.npp;
   p += (size_t)h.npp * sizeof(DemHist);
-  memcpy(s->hist_w.h, p, (size_t)h.nw * sizeof(DemHist));
+  if (h.nw)
+    memcpy(s->hist_w.h, p, (size_t)h.nw * sizeof(DemHist));
   s->hist_w.n = h.nw;
   p += (size_t)h.nw * sizeof(DemHist);
   if (dem_sleep_restore(&s->sleep, p, tail))

@@ -38,9 +38,15 @@ typedef struct DemPair {
   double beta;   /* damping ratio, >= 0 (|ln e| / sqrt(ln^2 e + pi^2) for the EDEM map) */
   double mu;     /* static friction */
   double mur;    /* rolling friction */
+  double ct_cn;  /* sqrt(4 G* / E*): tangential over normal damping coefficient */
 } DemPair;
 
-typedef enum DemRolling { DEM_ROLL_NONE = 0, DEM_ROLL_STANDARD = 1, DEM_ROLL_RVD = 2 } DemRolling;
+typedef enum DemRolling {
+  DEM_ROLL_NONE = 0,
+  DEM_ROLL_STANDARD = 1,
+  DEM_ROLL_RVD = 2,
+  DEM_ROLL_EPSD = 3 /* elastic-plastic spring-dashpot (EDEM type C, LIGGGHTS epsd2 + damping) */
+} DemRolling;
 typedef enum DemCoulomb { DEM_COULOMB_SPRING = 0, DEM_COULOMB_TOTAL = 1 } DemCoulomb;
 typedef enum DemRestMap { DEM_REST_EDEM = 0, DEM_REST_EXACT = 1 } DemRestMap;
 
@@ -49,6 +55,7 @@ typedef struct DemModel {
   int rolling;  /* DemRolling */
   int coulomb;  /* DemCoulomb: damping outside (spring) or inside (total) the Coulomb test */
   int clamp;    /* 1: normal force clamped at >= 0 (no attraction at the end of a contact) */
+  double roll_damping; /* EPSD: rolling viscous damping ratio eta_r (0: LIGGGHTS epsd2) */
 } DemModel;
 
 /* props.c */
@@ -73,6 +80,7 @@ typedef struct DemContactOut {
   double fn_el;   /* N: elastic Hertz part, >= 0 */
   double ft[3];   /* N: tangential force on body i */
   double vt_mag;  /* m/s: tangential speed at the contact point */
+  double st;      /* N/m: tangential stiffness S_t = 8 G* sqrt(R* delta) (EPSD rolling) */
 } DemContactOut;
 
 /* Hertz-Mindlin no-slip contact.  n: unit normal pointing from body j into body i; delta > 0
@@ -86,6 +94,13 @@ void dem_hertz(const DemModel *m, const DemPair *pp, double delta, double rstar,
 /* rolling.c: torque on body i (ti) and body j (tj, may be NULL for a wall) */
 void dem_rolling(int model, double mur, double fn_el, double ai, double aj, double rstar,
                  const double wi[3], const double wj[3], double ti[3], double tj[3]);
+/* rolling.c, EPSD: elastic-plastic spring-dashpot rolling torque with the history hr (in/out,
+ * the spring torque on j's side, kept in the tangent plane).  st: the contact's tangential
+ * stiffness S_t (k_r = S_t R*^2); ir: the rolling inertia (1/(I_i + m_i R_i^2) +
+ * 1/(I_j + m_j R_j^2))^-1, used only with damping; wj may be NULL (a fixed wall). */
+void dem_rolling_epsd(const DemModel *m, double mur, double fn_el, double st, double rstar,
+                      double ir, const double n[3], const double wi[3], const double wj[3],
+                      double dt_hist, double hr[3], double ti[3], double tj[3]);
 
 /* ---- neighbour lists (neighbour_cells.c) -------------------------------------------------- */
 typedef struct DemCells {
@@ -98,8 +113,10 @@ typedef struct DemCells {
 
 typedef struct DemPairs {
   int64_t n, cap;
+  uint64_t version; /* incremented by every build (the force loop's copies follow it) */
   int32_t *i, *j;  /* particle indices, ids[i] < ids[j] */
   double *ht;      /* 3 per pair: tangential displacement of i relative to j */
+  double *hr;      /* 3 per pair: EPSD rolling spring torque (zero for the other models) */
   uint8_t *touch;  /* 1 while in contact */
 } DemPairs;
 
@@ -115,6 +132,7 @@ void dem_pairs_free(DemPairs *p);
 typedef struct DemHist {
   int64_t a, b, c;
   double ht[3];
+  double hr[3]; /* EPSD rolling spring torque */
 } DemHist;
 
 typedef struct DemHistSet {
@@ -124,6 +142,9 @@ typedef struct DemHistSet {
 
 int dem_hist_reserve(DemHistSet *s, int64_t cap);
 int dem_hist_push(DemHistSet *s, int64_t a, int64_t b, int64_t c, const double ht[3]);
+/* The same with the rolling history (hr NULL: zero). */
+int dem_hist_push_r(DemHistSet *s, int64_t a, int64_t b, int64_t c, const double ht[3],
+                    const double hr[3]);
 void dem_hist_sort(DemHistSet *s);
 /* Index of the entry with this key, or -1. */
 int64_t dem_hist_find(const DemHistSet *s, int64_t a, int64_t b, int64_t c);
@@ -193,8 +214,6 @@ static inline void dem_cross(const double a[3], const double b[3], double c[3]) 
   c[2] = a[0] * b[1] - a[1] * b[0];
 }
 
-#endif
-
 /* ---- the effect's state (dem.c) and the force loop (forces.c) ----------------------------- */
 typedef struct DemAccum {
   double *slip_force; /* N m: sum of F_n |v_t| dt per triangle of the tool */
@@ -254,6 +273,8 @@ typedef struct DemState {
   DemAccum acc;
   int accum_on;
   DemSleep sleep;
+  int threads;              /* OpenMP threads of the force loop (1: serial, bit-identical) */
+  struct DemFast *fast;     /* forces.c: particles in cell order, the threaded pair pass */
 } DemState;
 
 typedef struct DemArrays {
@@ -267,6 +288,7 @@ typedef struct DemArrays {
 /* Forces and torques at the current positions; dt_hist as in dem_hertz; accumulate: add to
  * the tool's accumulators (dt_acc seconds this evaluation stands for). */
 int dem_forces(DemState *s, const DemArrays *a, double dt_hist, int accumulate, double dt_acc);
+void dem_forces_free(DemState *s);
 /* Surface node positions at time t. */
 int dem_surfaces_update(DemState *s, double t);
 /* sleep.c: set the sleep flags for the coming outer step of horizon seconds (zeroes the
@@ -281,11 +303,19 @@ int dem_sleep_checkpoint(const DemSleep *z, WearBlob *out);
 /* At the end of an outer step: the touched marks by particle id. */
 int dem_sleep_keep_touches(DemSleep *z, const DemArrays *a);
 int dem_sleep_restore(DemSleep *z, const void *data, size_t size);
-/* Particles i and j touch and exactly one sleeps: when the other moves faster than
- * wake_speed the sleeper is marked to wake at the next outer step (from the force loop). */
+/* Particles i and j (caller's indices) touch and exactly one sleeps: when the other moves
+ * faster than wake_speed the sleeper is marked to wake at the next outer step (from the force
+ * loop).  Threads of the pair pass may mark one sleeper at once: an atomic write. */
 static inline void dem_sleep_touch(DemState *s, const DemArrays *a, int32_t i, int32_t j) {
   const int32_t sl = s->sleep.flag[i] ? i : j, aw = s->sleep.flag[i] ? j : i;
   const double *v = a->v + 3 * aw;
-  if (v[0] * v[0] + v[1] * v[1] + v[2] * v[2] >= s->sleep.wake * s->sleep.wake)
-    s->sleep.touched[sl] = 1;
+  if (v[0] * v[0] + v[1] * v[1] + v[2] * v[2] >= s->sleep.wake * s->sleep.wake) {
+    uint8_t *mark = s->sleep.touched + sl;
+#ifdef _OPENMP
+#pragma omp atomic write
+#endif
+    *mark = 1;
+  }
 }
+
+#endif /* WEAR_DEM_H */

@@ -10,6 +10,9 @@ dem_tests = {
   'hard': 'test_dem_hard.c',
   'bin_contact_force': 'test_dem_bin_contact_force.c',
   'window_sleep': 'test_dem_window_sleep.c',
+  'epsd': 'test_dem_epsd.c',
+  'threads': 'test_dem_threads.c',
+  'sleep_threads': 'test_dem_sleep_threads.c',
 }
 foreach name, src : dem_tests
   if not fs.exists(src)
