@@ -526,6 +526,37 @@ int q_fe_build(QFe *fe, int64_t nnodes, const double *xyz, int64_t ntets, int np
   }
   free(em.key);
   free(em.mid);
+  { /* the node spacing normal to the cooled surface: what a thermal shock has to resolve */
+    uint8_t *onb = calloc((size_t)nnodes, 1);
+    if (!onb)
+      goto oom;
+    for (int64_t f2 = 0; f2 < fe->nfaces; f2++)
+      for (int a = 0; a < 3; a++)
+        onb[fe->faces[f2 * fe->fpe + a]] = 1;
+    for (int64_t t = 0; t < ntets; t++) {
+      const int64_t *c = tets + t * npe;
+      for (int opp = 0; opp < 4; opp++) {
+        int64_t v[3];
+        int k = 0;
+        for (int a = 0; a < 4; a++)
+          if (a != opp)
+            v[k++] = c[a];
+        if (!onb[v[0]] || !onb[v[1]] || !onb[v[2]])
+          continue;
+        double u[3], w2[3];
+        for (int d = 0; d < 3; d++) {
+          u[d] = xyz[3 * v[1] + d] - xyz[3 * v[0] + d];
+          w2[d] = xyz[3 * v[2] + d] - xyz[3 * v[0] + d];
+        }
+        double nx = u[1] * w2[2] - u[2] * w2[1], ny = u[2] * w2[0] - u[0] * w2[2],
+               nz = u[0] * w2[1] - u[1] * w2[0];
+        double area = 0.5 * sqrt(nx * nx + ny * ny + nz * nz);
+        double height = 3.0 * fe->vol[t] / area / (npe == 10 ? 2.0 : 1.0);
+        fe->spacing = height > fe->spacing ? height : fe->spacing;
+      }
+    }
+    free(onb);
+  }
   if (!consistent)
     memcpy(fe->w, fe->mass, (size_t)nnodes * sizeof *fe->w);
   int rc = build_pattern(fe);

@@ -23,6 +23,8 @@ typedef struct QTable {
 
 double q_table_eval(const QTable *tb, double T);
 double q_table_slope(const QTable *tb, double T);
+double q_table_max(const QTable *tb);
+double q_table_min(const QTable *tb);
 void q_table_free(QTable *tb);
 
 /* Volumetric heat capacity C(T) = rho(T) c_p(T) sampled on a uniform grid, and its enthalpy
@@ -64,6 +66,8 @@ typedef struct QFe {
   double *me;               /* ntets x npe x npe: consistent mass matrix */
   double *be;               /* nfaces x fpe x fpe: boundary mass matrix */
   double *bsum;             /* column sums of B (the area each node carries), m^2 */
+  double spacing;           /* largest node spacing normal to a cooled face (element height
+                             * over the face / element order), m; 0 without cooled faces */
   /* CSR pattern of the (nnodes + 1) x (nnodes + 1) Jacobian: the node graph plus the last row
    * (the boundary heat Q) over the boundary nodes. */
   int64_t n, nnz;

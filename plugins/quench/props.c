@@ -39,6 +39,20 @@ double q_table_slope(const QTable *tb, double T) {
   return (tb->v[i + 1] - tb->v[i]) / (tb->t[i + 1] - tb->t[i]);
 }
 
+double q_table_max(const QTable *tb) {
+  double m = tb->v[0];
+  for (int i = 1; i < tb->n; i++)
+    m = tb->v[i] > m ? tb->v[i] : m;
+  return m;
+}
+
+double q_table_min(const QTable *tb) {
+  double m = tb->v[0];
+  for (int i = 1; i < tb->n; i++)
+    m = tb->v[i] < m ? tb->v[i] : m;
+  return m;
+}
+
 void q_table_free(QTable *tb) {
   free(tb->t);
   free(tb->v);

@@ -22,6 +22,11 @@
 
 #define Q_KELVIN 273.15
 #define Q_MAX_PROBES 64
+/* Fourier number alpha dt / dx^2 of the first output step over the cooled surface's node
+ * spacing above which the consistent 10-node slab stayed within 0.01 K of [bath, start] at
+ * h = 1e5 W/(m^2 K), Bi = 67 (bench/quench_accuracy.py, study "shock": 0.98 -> 0.008 K,
+ * 0.62 -> 2.8 K, 0.25 -> 8.3 K). */
+#define Q_SHOCK_FO 1.0
 #define Q_CHECKPOINT_MAGIC 0x51554e4348763031ULL /* "QUNCHv01" */
 
 static const WearParamSpec params[] = {
@@ -60,6 +65,11 @@ static const WearParamSpec params[] = {
   {"mass", WEAR_PARAM_STRING, "", 0, "auto", 0, 0, 0, 0, "auto|lumped|consistent",
    "capacity matrix: lumped (monotone under thermal shock), consistent (third order for P2); "
    "auto: lumped for 4-node, consistent for 10-node tets"},
+  {"bounds", WEAR_PARAM_STRING, "", 0, "stop", 0, 0, 0, 0, "stop|warn|off",
+   "maximum-principle check after every step: a temperature below the bath or above the start "
+   "by more than bound_tolerance stops the run (stop), is logged once (warn) or is ignored (off)"},
+  {"bound_tolerance", WEAR_PARAM_REAL, "K", 1, NULL, 0, 1e3, 1, 0, NULL,
+   "how far a temperature may leave [bath_temperature, start_temperature] before `bounds` acts"},
   {"latent_heat", WEAR_PARAM_BOOL, "", 1, NULL, 0, 1, 0, 0, NULL,
    "release the latent heat of the transformations into the heat equation"},
   {"metallurgy", WEAR_PARAM_BOOL, "", 1, NULL, 0, 1, 0, 0, NULL,
@@ -102,6 +112,8 @@ typedef struct QuenchState {
   WearScene *scene; /* for restore, which rewrites the fields */
   double *y, *ydot, *work, *tprev, *rprev, *q, *vr, *t800, *t500;
   int q_dirty;
+  int bounds, bound_warned; /* 0 off, 1 warn, 2 stop; a warning was logged */
+  double bound_tol;         /* K */
   QPhaseState *ph;
   int nprobes;
   int64_t probe_node[Q_MAX_PROBES];
@@ -536,6 +548,9 @@ static int quench_setup(WearEffect *e, void *state, WearScene *scene) {
   q_heat_state(&s->heat, s->y);
   for (size_t i = 0; i < nn; i++)
     s->rprev[i] = s->ydot[i] * s->heat.ic[i];
+  const char *bounds = wear_effect_string(e, "bounds");
+  s->bounds = !strcmp(bounds, "off") ? 0 : !strcmp(bounds, "warn") ? 1 : 2;
+  s->bound_tol = wear_effect_real(e, "bound_tolerance");
   s->dt = wear_effect_real(e, "dt");
   s->substep = wear_effect_real(e, "phase_substep");
   if ((rc = parse_probes(e, s, wear_mesh_nodes(mesh))))
@@ -590,6 +605,53 @@ static void metallurgy_step(QuenchState *s, double t0, double dt) {
   s->q_dirty = any;
 }
 
+/* The exact solution keeps every temperature in [bath, start] (maximum principle; latent heat
+ * cannot lift steel above Ae3 < start).  A discretisation that leaves the interval by more
+ * than bound_tolerance is wrong there, typically 10-node elements at a shocked surface (their
+ * stiffness has positive off-diagonal entries, so no mass matrix makes them monotone).  The
+ * message gives the excursion, the node, the surface cell's Biot number and the remedy. */
+static int check_bounds(WearEffect *e, QuenchState *s, double t) {
+  double worst = 0;
+  int64_t at = -1;
+  for (int64_t i = 0; i < s->nn; i++) {
+    double x = fmax(s->bc.t_bath - s->heat.T[i], s->heat.T[i] - s->t_start);
+    if (x > worst) {
+      worst = x;
+      at = i;
+    }
+  }
+  if (!(worst > s->bound_tol) || (s->bounds == 1 && s->bound_warned))
+    return WEAR_OK;
+  const double T = s->heat.T[at];
+  const double hmax = q_table_max(&s->bc.h) * s->bc.h_scale, kmin = q_table_min(&s->k);
+  double cmax = 0;
+  for (int i = 0; i < s->cap.n; i++)
+    cmax = fmax(cmax, s->cap.c[i]);
+  const double dx = s->fe.spacing, alpha = kmin / cmax;
+  char msg[1024];
+  snprintf(msg, sizeof msg,
+           "at t = %g s node %lld has T = %.3f K, %.3f K %s %s = %.2f K (bound_tolerance %g K): "
+           "the discrete solution breaks the maximum principle.  Cooled-surface node spacing "
+           "%.3g mm, h dx / k = %.3g (h = %g W/(m^2 K), k = %g W/(m K)), alpha dt / dx^2 = %.3g "
+           "for dt = %g s; %d-node tets%s.  Remedies: 4-node tets with mass = lumped, or a node "
+           "spacing at the cooled surface below %.3g mm (alpha dt / dx^2 >= %g), or a longer dt, "
+           "or bounds = warn|off to accept it",
+           t, (long long)at, T, worst, T < s->bc.t_bath ? "below" : "above",
+           T < s->bc.t_bath ? "bath_temperature" : "start_temperature",
+           T < s->bc.t_bath ? s->bc.t_bath : s->t_start, s->bound_tol, dx * 1e3, hmax * dx / kmin,
+           hmax, kmin, alpha * s->dt / (dx * dx), s->dt, s->fe.npe,
+           s->fe.npe == 10 ? " are not monotone under a thermal shock with any mass matrix"
+                           : (s->fe.consistent ? " are monotone only with mass = lumped"
+                                               : " with lumped mass are monotone on non-obtuse "
+                                                 "meshes only"),
+           sqrt(alpha * s->dt / Q_SHOCK_FO) * 1e3, Q_SHOCK_FO);
+  if (s->bounds == 2)
+    return wear_effect_error(e, WEAR_ERR_SOLVER, "%s", msg);
+  wear_effect_log(e, WEAR_LOG_WARNING, "%s (logged once)", msg);
+  s->bound_warned = 1;
+  return WEAR_OK;
+}
+
 static int quench_step(WearEffect *e, void *state, WearScene *scene, double *advance) {
   QuenchState *s = state;
   if (!s->built)
@@ -632,6 +694,8 @@ static int quench_step(WearEffect *e, void *state, WearScene *scene, double *adv
   const double qb = s->y[nn] - q0, de = e1 - e0;
   double scale = fmax(fmax(fabs(de), fabs(qb)), fmax(fabs(ql), 1e-300));
   double row[5] = {t1, de, qb, ql, (de + qb - ql) / scale};
+  if (s->bounds && (rc = check_bounds(e, s, t1)))
+    return rc;
   metallurgy_step(s, t0, dt);
   s->time = t1;
   if ((rc = wear_scene_series_append(scene, s->energy_series,

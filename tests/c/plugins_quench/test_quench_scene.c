@@ -2,7 +2,8 @@
  *   robin   analytic Robin cooling of slab, cylinder and sphere (PHYSICS.md table), P1 and P2
  *           under refinement: error < 0.5 K on the finest meshes, observed orders printed;
  *   energy  25CrMo4 in water with latent heat: per-step energy balance to 1e-6, phase sums;
- *   hard    h = 1e5 W/(m^2 K) (Bi = 67) and a step in h: no temperature outside [bath, start];
+ *   hard    h = 1e5 W/(m^2 K) (Bi = 67) and a step in h: no temperature outside [bath, start]
+ *           (P1 lumped keeps it; P2 on a coarse surface stops with the spacing it needs);
  *   params  bad inputs refused with key, value, range and unit;
  *   jominy  the 25CrMo4 end-quench curve: hardness falls from the quenched end.
  * `bench [rtol]` prints the error-versus-cost table bench/quench_accuracy.py plots.
@@ -161,6 +162,7 @@ typedef struct Result {
  * must be multiples of dt. */
 static const char *robin_mass = "auto"; /* the 'mass' parameter of run_robin's scenes */
 static double robin_euler_dt = 0;        /* > 0: integrator = euler with this step */
+static const char *robin_bounds = "stop"; /* the 'bounds' parameter of run_robin's scenes */
 
 static int run_robin(WearCtx *ctx, int geom, int order, int n, double h, double rtol, double dt,
                      const double *times, int ntimes, Result *r) {
@@ -189,6 +191,7 @@ static int run_robin(WearCtx *ctx, int geom, int order, int n, double h, double 
     wear_effect_set_real(e, "rtol", rtol);
     wear_effect_set_real(e, "atol", rtol * 100);
     wear_effect_set_string(e, "mass", robin_mass);
+    wear_effect_set_string(e, "bounds", robin_bounds);
     if (robin_euler_dt > 0) {
       wear_effect_set_string(e, "integrator", "euler");
       wear_effect_set_real(e, "euler_dt", robin_euler_dt);
@@ -359,31 +362,43 @@ static void test_energy(WearCtx *ctx) {
 
 /* ---- hard cases ------------------------------------------------------------------------- */
 static void test_hard(WearCtx *ctx) {
-  /* Bi = 67 on a coarse slab (2.5 mm P1 cells, 5 mm P2 cells).  Lumped capacity keeps P1
-   * monotone (an M-matrix), so nothing leaves [bath, start]: asserted.  P2 is not monotone with
-   * any mass matrix: HRZ-lumped P2 overshoots the start by tens of kelvin, consistent P2 by
-   * hundreds, in the first steps, next to the shocked face.  Printed, not asserted; the docs
-   * advise P1 (lumped) for shocks on coarse meshes. */
-  static const struct {
-    int order;
-    const char *mass;
-    double tol;
-  } hard[] = {{1, "lumped", 1e-3}, {2, "lumped", -1}, {2, "consistent", -1}};
-  for (int i = 0; i < 3; i++) {
-    Result r;
-    double times[1] = {20};
-    robin_mass = hard[i].mass;
-    CHECK_OK(ctx, run_robin(ctx, SLAB, hard[i].order, hard[i].order == 1 ? 8 : 4, 1e5, 1e-6,
-                            0.05, times, 1, &r));
-    printf("hard: h = 1e5, P%d %s coarse slab: T in [%.4f, %.4f] K (bath %.2f, start %.2f), "
-           "energy %.1e\n",
-           hard[i].order, hard[i].mass, r.tmin, r.tmax, T_BATH, T_START, r.energy);
-    if (hard[i].tol >= 0) {
-      CHECK(r.tmin >= T_BATH - hard[i].tol);
-      CHECK(r.tmax <= T_START + hard[i].tol);
-    }
-    CHECK(r.energy < 1e-6);
+  /* Bi = 67 (h = 1e5) on a slab; the exact solution stays in [bath, start] (maximum
+   * principle), and so must every answer the plugin returns, within bound_tolerance (1 K, the
+   * default): either the discretisation keeps it or the run stops with a message. */
+  Result r;
+  double times[1] = {2};
+  /* Lumped P1 on this mesh (right-angled tets: an M-matrix) is monotone: 2.5 mm cells, T must
+   * stay in [bath, start] to within 1e-3 K (the IDA tolerance on T is rtol 1e-6 x 1123 K). */
+  robin_mass = "lumped";
+  CHECK_OK(ctx, run_robin(ctx, SLAB, 1, 8, 1e5, 1e-6, 0.05, times, 1, &r));
+  printf("hard: h = 1e5, P1 lumped, 2.5 mm cells: T in [%.4f, %.4f] K (bath %.2f, start %.2f), "
+         "energy %.1e\n", r.tmin, r.tmax, T_BATH, T_START, r.energy);
+  CHECK(r.tmin >= T_BATH - 1e-3);
+  CHECK(r.tmax <= T_START + 1e-3);
+  CHECK(r.energy < 1e-6);
+  /* P2 is not monotone with any mass matrix.  On 5 mm cells (node spacing 2.5 mm, alpha dt /
+   * dx^2 = 0.06 at the first output, 0.05 s) the excursion at that output is 20 K (HRZ
+   * lumped; 66 K later) and 227 K (consistent), measured with bounds = off (bench study
+   * "shock"): the default bounds = stop
+   * must refuse to go on, naming the excursion and the node spacing it needs. */
+  static const char *const masses[2] = {"lumped", "consistent"};
+  for (int i = 0; i < 2; i++) {
+    robin_mass = masses[i];
+    int rc = run_robin(ctx, SLAB, 2, 4, 1e5, 1e-6, 0.05, times, 1, &r);
+    const char *msg = wear_ctx_last_error(ctx);
+    printf("hard: h = 1e5, P2 %s, 5 mm cells: status %d: %s\n", masses[i], rc, msg);
+    CHECK(rc == WEAR_ERR_SOLVER);
+    CHECK(strstr(msg, "maximum principle") && strstr(msg, "above start_temperature"));
+    CHECK(strstr(msg, "node spacing") && strstr(msg, "0.62 mm")); /* sqrt(alpha 0.05 s) */
   }
+  /* With the spacing the message asks for (20 cells, node spacing 0.5 mm < 0.62 mm),
+   * consistent P2 stays inside: the study measured 0.008 K at 0.625 mm; 1e-2 K asserted. */
+  robin_mass = "consistent";
+  CHECK_OK(ctx, run_robin(ctx, SLAB, 2, 20, 1e5, 1e-6, 0.05, times, 1, &r));
+  printf("hard: h = 1e5, P2 consistent, 1 mm cells: T in [%.4f, %.4f] K\n", r.tmin, r.tmax);
+  CHECK(r.tmin >= T_BATH - 1e-2);
+  CHECK(r.tmax <= T_START + 1e-2);
+  CHECK(r.energy < 1e-6);
   robin_mass = "auto";
   /* A step of h at the rewetting temperature (500 -> 12000 W/(m^2 K) across 1 K at 773 K). */
   WearMesh *m;
@@ -655,6 +670,26 @@ static void bench_chisel(WearCtx *ctx, int order, int nx) {
   wear_scene_destroy(&s);
 }
 
+/* Thermal shock (h = 1e5, Bi = 67) on the slab: the largest excursion outside [bath, start]
+ * against the surface cell size, the element order and mass matrix, with the stop check off. */
+static void bench_shock(WearCtx *ctx, int order, const char *mass, int n, double dt) {
+  Result r;
+  double times[1] = {2};
+  robin_mass = mass;
+  robin_bounds = "off";
+  int rc = run_robin(ctx, SLAB, order, n, 1e5, 1e-6, dt, times, 1, &r);
+  robin_mass = "auto";
+  robin_bounds = "stop";
+  if (rc)
+    return;
+  double cell = L_REF / n / order; /* node spacing */
+  double excess = fmax(fmax(T_BATH - r.tmin, r.tmax - T_START), 0);
+  printf("shock,slab,%d,%d,%lld,ida,%g,%.4f,%.4f,%.2e,%s mass; h dx/k %.1f; alpha dt/dx^2 %.3g\n",
+         order, n, (long long)r.nnodes, dt, r.wall, excess, r.energy, mass, 1e5 * cell / 30,
+         30.0 / 7800 / 500 * dt / (cell * cell));
+  fflush(stdout);
+}
+
 static void bench(WearCtx *ctx, const char *what) {
   static const int sizes[3][2][5] = {
       {{10, 20, 40, 80, 160}, {5, 10, 20, 40, 80}},
@@ -673,6 +708,17 @@ static void bench(WearCtx *ctx, const char *what) {
       bench_row(ctx, "time", CYLINDER, 2, 8, rtols[i], 0);
     for (int i = 0; i < 8; i++)
       bench_row(ctx, "time", CYLINDER, 2, 8, 1e-8, dts[i]);
+  }
+  if (!strcmp(what, "shock") || !strcmp(what, "all")) {
+    static const int ns[] = {4, 8, 16, 32, 64};
+    static const double dts[] = {0.05, 0.5};
+    for (int o = 1; o <= 2; o++)
+      for (int k = 0; k < 2; k++)
+        for (int i = 0; i < 5; i++) {
+          bench_shock(ctx, o, "lumped", ns[i] / o, dts[k]);
+          if (o == 2)
+            bench_shock(ctx, o, "consistent", ns[i] / o, dts[k]);
+        }
   }
   if (!strcmp(what, "chisel") || !strcmp(what, "all")) {
     int nx = getenv("QUENCH_CHISEL_NX") ? atoi(getenv("QUENCH_CHISEL_NX")) : 100;
