@@ -160,8 +160,8 @@ int q_solver_create(QHeat *heat, const double *y0, double t0, double rtol, const
   return 0;
 }
 
-int q_solver_reinit(QSolver *s, double t, const double *y, const double *yp, char *err,
-                    int errlen) {
+int q_solver_reinit(QSolver *s, double t, const double *y, const double *yp, double h0,
+                    char *err, int errlen) {
   const size_t n = (size_t)s->heat->fe->n;
   memcpy(N_VGetArrayPointer(s->y), y, n * sizeof *y);
   memcpy(N_VGetArrayPointer(s->yp), yp, n * sizeof *yp);
@@ -170,21 +170,28 @@ int q_solver_reinit(QSolver *s, double t, const double *y, const double *yp, cha
     s->t = t;
     return 0;
   }
-  /* Restart at order 1 but with the last step size, not IDA's cautious first step: a restart
-   * happens at every outer step while latent heat is released (the source q changes, and only a
-   * restart keeps the per-step energy balance exact; see heat.h). */
-  realtype hlast = 0;
-  if (IDAGetLastStep(s->mem, &hlast) < 0 || !(hlast > 0))
-    hlast = 0;
+  /* Order 1 with the initial step h0 (> 0; 0: IDA's own choice), and KLU's ordering and
+   * pivots computed afresh at the first setup: the state after a restart is then a function
+   * of (t, y, y', h0) alone, so a run restored from a checkpoint repeats the straight run bit
+   * for bit. */
   int flag = IDAReInit(s->mem, t, s->y, s->yp);
-  if (flag >= 0 && hlast > 0)
-    flag = IDASetInitStep(s->mem, hlast);
+  if (flag >= 0)
+    flag = IDASetInitStep(s->mem, h0 > 0 ? h0 : 0.0);
+  if (flag >= 0)
+    flag = SUNLinSol_KLUReInit(s->LS, s->A, (sunindextype)s->heat->fe->nnz, SUNKLU_REINIT_PARTIAL);
   if (flag < 0) {
     snprintf(err, (size_t)errlen, "IDAReInit at t = %g s failed (flag %d): %s", t, flag, s->msg);
     return WEAR_ERR_SOLVER_;
   }
   s->t = t;
   return 0;
+}
+
+double q_solver_last_step(QSolver *s) {
+  realtype h = 0;
+  if (s->euler_dt > 0 || IDAGetLastStep(s->mem, &h) < 0 || !(h > 0))
+    return 0;
+  return (double)h;
 }
 
 int q_solver_set_euler(QSolver *s, double dt, char *err, int errlen) {

@@ -27,7 +27,7 @@
  * h = 1e5 W/(m^2 K), Bi = 67 (bench/quench_accuracy.py, study "shock": 0.98 -> 0.008 K,
  * 0.62 -> 2.8 K, 0.25 -> 8.3 K). */
 #define Q_SHOCK_FO 1.0
-#define Q_CHECKPOINT_MAGIC 0x51554e4348763031ULL /* "QUNCHv01" */
+#define Q_CHECKPOINT_MAGIC 0x51554e4348763032ULL /* "QUNCHv02" */
 
 static const WearParamSpec params[] = {
   {"steel", WEAR_PARAM_STRING, "", 0, "25CrMo4", 0, 0, 0, 0, NULL,
@@ -72,6 +72,11 @@ static const WearParamSpec params[] = {
    "how far a temperature may leave [bath_temperature, start_temperature] before `bounds` acts"},
   {"latent_heat", WEAR_PARAM_BOOL, "", 1, NULL, 0, 1, 0, 0, NULL,
    "release the latent heat of the transformations into the heat equation"},
+  {"latent_tolerance", WEAR_PARAM_REAL, "K", 0.1, NULL, 0, 100, 1, 0, NULL,
+   "the latent heat enters the step it is released in: the step is integrated again until "
+   "the corrected source changes no temperature by more than this"},
+  {"latent_passes", WEAR_PARAM_INT, "1", 30, NULL, 1, 1000, 0, 0, NULL,
+   "most integrations of one step while its latent heat settles (then the run stops)"},
   {"metallurgy", WEAR_PARAM_BOOL, "", 1, NULL, 0, 1, 0, 0, NULL,
    "compute phases and hardness (off: temperature only, any material)"},
   {"grain_size", WEAR_PARAM_REAL, "1", 8, NULL, -3, 20, 0, 0, NULL,
@@ -111,7 +116,15 @@ typedef struct QuenchState {
   double time, dt, substep, t_start;
   WearScene *scene; /* for restore, which rewrites the fields */
   double *y, *ydot, *work, *tprev, *rprev, *q, *vr, *t800, *t500;
-  int q_dirty;
+  double *y0, *yp0, *q0, *qnew, *rres; /* the step's start, source guess, passes' residual */
+  double *deferred;                    /* latent heat released, not yet received, J/m^3 */
+  int *nsub;                           /* metallurgy sub-steps of the step (fixed by pass 0) */
+  QPhaseState *ph_new;                 /* the phases of the pass being tried */
+  double h_next;                       /* IDA's initial step at the next restart, s */
+  int restart_next;                    /* restart IDA at the next step (checkpoint, restore) */
+  double latent_tol;                   /* K */
+  int latent_passes, latent_warned;
+  long passes;                         /* passes of all steps (cost of the latent coupling) */
   int bounds, bound_warned; /* 0 off, 1 warn, 2 stop; a warning was logged */
   double bound_tol;         /* K */
   QPhaseState *ph;
@@ -141,6 +154,14 @@ static void state_clear(QuenchState *s) {
   free(s->t800);
   free(s->t500);
   free(s->ph);
+  free(s->y0);
+  free(s->yp0);
+  free(s->q0);
+  free(s->qnew);
+  free(s->rres);
+  free(s->ph_new);
+  free(s->deferred);
+  free(s->nsub);
   memset(s, 0, sizeof *s);
 }
 
@@ -517,9 +538,17 @@ static int quench_setup(WearEffect *e, void *state, WearScene *scene) {
   s->t800 = malloc(nn * sizeof *s->t800);
   s->t500 = malloc(nn * sizeof *s->t500);
   s->ph = calloc(nn, sizeof *s->ph); /* calloc: the padding goes into checkpoints */
+  s->y0 = malloc(n * sizeof *s->y0);
+  s->yp0 = malloc(n * sizeof *s->yp0);
+  s->q0 = calloc(nn, sizeof *s->q0);
+  s->qnew = calloc(nn, sizeof *s->qnew);
+  s->rres = calloc(nn, sizeof *s->rres);
+  s->ph_new = calloc(nn, sizeof *s->ph_new);
+  s->deferred = calloc(nn, sizeof *s->deferred);
+  s->nsub = calloc(nn, sizeof *s->nsub);
   double *atol = malloc(n * sizeof *atol);
   if (!s->y || !s->ydot || !s->work || !s->tprev || !s->rprev || !s->q || !s->vr || !s->t800 || !s->t500 ||
-      !s->ph || !atol) {
+      !s->ph || !s->y0 || !s->yp0 || !s->q0 || !s->qnew || !s->rres || !s->ph_new || !s->deferred || !s->nsub || !atol) {
     free(atol);
     return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory for %lld nodes", (long long)nn);
   }
@@ -548,6 +577,9 @@ static int quench_setup(WearEffect *e, void *state, WearScene *scene) {
   q_heat_state(&s->heat, s->y);
   for (size_t i = 0; i < nn; i++)
     s->rprev[i] = s->ydot[i] * s->heat.ic[i];
+  s->latent_tol = wear_effect_real(e, "latent_tolerance");
+  s->latent_passes = (int)wear_effect_int(e, "latent_passes");
+  s->h_next = 0;
   const char *bounds = wear_effect_string(e, "bounds");
   s->bounds = !strcmp(bounds, "off") ? 0 : !strcmp(bounds, "warn") ? 1 : 2;
   s->bound_tol = wear_effect_real(e, "bound_tolerance");
@@ -569,14 +601,37 @@ static int quench_setup(WearEffect *e, void *state, WearScene *scene) {
 /* ---- step -------------------------------------------------------------------------------------- */
 static double crossing(double a, double b, double level) { return (a - level) / (a - b); }
 
-static void metallurgy_step(QuenchState *s, double t0, double dt) {
+/* The phases over the step just integrated (from tprev to the temperatures now in heat.T), on
+ * copies (ph_new): the step may be integrated again with a corrected latent source.  qnew gets
+ * the latent heat they release, rho L dX/dt (W/m^3), spread evenly over the step. */
+static void phases_trial(QuenchState *s, double dt, int pass) {
   const double L = s->latent_heat;
-  int any = 0;
+  for (int64_t i = 0; i < s->nn; i++) {
+    const double Ta = s->tprev[i], Tb = s->heat.T[i];
+    QPhaseState *p = &s->ph_new[i];
+    *p = s->ph[i];
+    s->qnew[i] = 0;
+    if (!s->metallurgy)
+      continue;
+    double x0 = q_phase_transformed(p);
+    if (!pass) { /* later passes keep the count, so the phases move smoothly with T */
+      int m = (int)ceil(fabs(Tb - Ta) / s->substep);
+      s->nsub[i] = m < 1 ? 1 : m > 10000 ? 10000 : m;
+    }
+    const int nsub = s->nsub[i];
+    for (int k = 0; k < nsub; k++)
+      q_phase_advance(s->kin, p, Ta + (Tb - Ta) * (k + 0.5) / nsub, dt / nsub);
+    if (s->latent)
+      s->qnew[i] = q_table_eval(&s->rho, Tb) * L * (q_phase_transformed(p) - x0) / dt;
+  }
+}
+
+/* Accept the step: the trial phases, the cooling rate at 700 degC (K/h) and t8/5. */
+static void commit_step(QuenchState *s, double t0, double dt) {
+  static const double T700 = 700 + Q_KELVIN, T800 = 800 + Q_KELVIN, T500 = 500 + Q_KELVIN;
   for (int64_t i = 0; i < s->nn; i++) {
     const double Ta = s->tprev[i], Tb = s->heat.T[i];
     double ra = s->rprev[i], rb = s->ydot[i] * s->heat.ic[i];
-    /* cooling rate at 700 degC (K/h), t8/5 */
-    static const double T700 = 700 + Q_KELVIN, T800 = 800 + Q_KELVIN, T500 = 500 + Q_KELVIN;
     if (Ta >= T700 && Tb < T700 && isnan(s->vr[i])) {
       double u = crossing(Ta, Tb, T700);
       s->vr[i] = -(ra + u * (rb - ra)) * 3600.0;
@@ -587,22 +642,8 @@ static void metallurgy_step(QuenchState *s, double t0, double dt) {
       s->t500[i] = t0 + crossing(Ta, Tb, T500) * dt;
     s->rprev[i] = rb;
     s->tprev[i] = Tb;
-    if (!s->metallurgy)
-      continue;
-    double x0 = q_phase_transformed(&s->ph[i]);
-    int nsub = (int)ceil(fabs(Tb - Ta) / s->substep);
-    nsub = nsub < 1 ? 1 : nsub > 10000 ? 10000 : nsub;
-    for (int k = 0; k < nsub; k++) {
-      double T = Ta + (Tb - Ta) * (k + 0.5) / nsub;
-      q_phase_advance(s->kin, &s->ph[i], T, dt / nsub);
-    }
-    double dx = q_phase_transformed(&s->ph[i]) - x0;
-    double q = s->latent ? q_table_eval(&s->rho, Tb) * L * dx / dt : 0;
-    any |= q != 0 || s->q[i] != 0;
-    s->ydot[i] += q - s->q[i]; /* M (y' - q) = r(y): y' moves with the source */
-    s->q[i] = q;
   }
-  s->q_dirty = any;
+  memcpy(s->ph, s->ph_new, (size_t)s->nn * sizeof *s->ph);
 }
 
 /* The exact solution keeps every temperature in [bath, start] (maximum principle; latent heat
@@ -664,44 +705,104 @@ static int quench_step(WearEffect *e, void *state, WearScene *scene, double *adv
   char err[768];
   int rc;
   const double t0 = s->time, dt = s->dt, t1 = t0 + dt;
-  const int64_t nn = s->nn;
-  if (s->q_dirty && (rc = q_solver_reinit(s->solver, t0, s->y, s->ydot, err, sizeof err)))
-    return wear_effect_error(e, rc, "%s", err);
-  double e0 = 0, ql = 0;
-  for (int64_t i = 0; i < nn; i++) {
-    e0 += s->fe.w[i] * s->y[i];
-    ql += s->fe.w[i] * s->q[i] * dt;
+  const int64_t nn = s->nn, n = s->fe.n;
+  /* The latent heat the phases release in this step enters this step: integrate with a guess
+   * of the source (the last step's), run the phases along the result, and integrate again
+   * from t0 (IDA restarted) with the corrected source until the source changes T by less than
+   * latent_tolerance (fixed point, relaxed by Aitken's delta^2: the feedback of latent heat on
+   * the reaction rates is negative and can exceed 1).  What is left over (at most the
+   * tolerance, or what latent_passes left) is deferred to the next step's source, so over the
+   * run the heat equation receives exactly the heat the phases released.  Pass 0 keeps the
+   * source of the step before, so IDA goes on with its history, except after a checkpoint
+   * or a restore, where both the straight and the restored run restart it with the same
+   * (t, y, y', h0) and a fresh KLU factorisation: a restored run repeats it bit for bit. */
+  memcpy(s->y0, s->y, (size_t)n * sizeof *s->y);
+  memcpy(s->yp0, s->ydot, (size_t)n * sizeof *s->ydot);
+  memcpy(s->q0, s->q, (size_t)nn * sizeof *s->q);
+  double e0 = 0;
+  for (int64_t i = 0; i < nn; i++)
+    e0 += s->fe.w[i] * s->y0[i];
+  const double qb0 = s->y0[nn];
+  double omega = 1.0, mismatch = 0; /* plain iteration first, then Aitken */
+  int pass;
+  for (pass = 0;; pass++) {
+    if (pass) {
+      memcpy(s->y, s->y0, (size_t)n * sizeof *s->y);
+      for (int64_t i = 0; i < n; i++) /* M (y' - q) = r(y): y' moves with the source */
+        s->ydot[i] = s->yp0[i] + (i < nn ? s->q[i] - s->q0[i] : 0);
+    }
+    if (((pass || s->restart_next) &&
+         (rc = q_solver_reinit(s->solver, t0, s->y, s->ydot, s->h_next, err, sizeof err))) ||
+        (rc = q_solver_advance(s->solver, t1, s->y, s->ydot, err, sizeof err)))
+      return wear_effect_error(e, rc, "%s", err);
+    q_heat_state(&s->heat, s->y); /* T and 1/C at t1; dT/dt = y'/C is IDA's */
+    phases_trial(s, dt, pass);
+    if (!s->latent)
+      break;
+    /* the residual of the fixed point, in kelvin over the step: (qnew - q) dt / C */
+    mismatch = 0;
+    double rr = 0, rd = 0;
+    for (int64_t i = 0; i < nn; i++) {
+      /* the target source: this step's release plus what the last step left over (which
+       * may be negative: heat over-delivered is taken back, at most latent_tolerance) */
+      double r = (s->qnew[i] + s->deferred[i] / dt - s->q[i]) * dt * s->heat.ic[i];
+      mismatch = fmax(mismatch, fabs(r));
+      if (pass) { /* Aitken: omega = -omega (r_old . (r - r_old)) / |r - r_old|^2 */
+        double d = r - s->rres[i];
+        rr += s->rres[i] * d;
+        rd += d * d;
+      }
+      s->rres[i] = r;
+    }
+    if (mismatch <= s->latent_tol)
+      break;
+    if (pass + 1 >= s->latent_passes) {
+      if (!s->latent_warned)
+        wear_effect_log(e, WEAR_LOG_WARNING,
+                        "the latent heat of the step to t = %g s did not settle in %d passes: "
+                        "%.3g K of it (latent_tolerance %g K) is deferred to the next step "
+                        "(logged once; a smaller dt or more latent_passes settle it)",
+                        t1, s->latent_passes, mismatch, s->latent_tol);
+      s->latent_warned = 1;
+      break;
+    }
+    if (pass && rd > 0)
+      omega = fmin(fmax(-omega * rr / rd, 0.05), 1.0);
+    for (int64_t i = 0; i < nn; i++)
+      s->q[i] += omega * s->rres[i] / (dt * s->heat.ic[i]);
   }
-  const double q0 = s->y[nn];
-  if (!s->latent)
-    ql = 0;
-  if ((rc = q_solver_advance(s->solver, t1, s->y, s->ydot, err, sizeof err)))
-    return wear_effect_error(e, rc, "%s", err);
+  s->h_next = q_solver_last_step(s->solver);
+  s->restart_next = 0;
+  s->passes += pass + 1;
   {
     long ns, nf, nj, ne;
     q_solver_stats(s->solver, &ns, &nf, &nj, &ne);
     wear_effect_log(e, WEAR_LOG_DEBUG,
-                    "t = %g s: IDA totals %ld steps, %ld residuals, %ld matrix factorisations, %ld error-test "
-                    "failures",
-                    t1, ns, nf, nj, ne);
+                    "t = %g s: %d pass(es), latent mismatch %.2e K; IDA since the last restart "
+                    "%ld steps, %ld residuals, %ld factorisations, %ld error-test failures",
+                    t1, pass + 1, mismatch, ns, nf, nj, ne);
   }
-  double e1 = 0;
+  double e1 = 0, ql = 0, qp = 0, qd = 0;
   for (int64_t i = 0; i < nn; i++) {
     e1 += s->fe.w[i] * s->y[i];
+    ql += s->fe.w[i] * s->q[i] * dt;
+    qp += s->fe.w[i] * s->qnew[i] * dt;
+    if (s->latent)
+      s->deferred[i] += (s->qnew[i] - s->q[i]) * dt;
+    qd += s->fe.w[i] * s->deferred[i];
   }
-  /* temperatures and 1/C at t1; the rate dT/dt = y'/C is IDA's */
-  q_heat_state(&s->heat, s->y);
-  const double qb = s->y[nn] - q0, de = e1 - e0;
+  const double qb = s->y[nn] - qb0, de = e1 - e0;
   double scale = fmax(fmax(fabs(de), fabs(qb)), fmax(fabs(ql), 1e-300));
-  double row[5] = {t1, de, qb, ql, (de + qb - ql) / scale};
+  double row[7] = {t1, de, qb, ql, (de + qb - ql) / scale, qp, qd};
   if (s->bounds && (rc = check_bounds(e, s, t1)))
     return rc;
-  metallurgy_step(s, t0, dt);
+  commit_step(s, t0, dt);
   s->time = t1;
   if ((rc = wear_scene_series_append(scene, s->energy_series,
                                      "time[s],enthalpy_change[J],boundary_heat_out[J],"
-                                     "latent_heat_in[J],relative_residual[1]",
-                                     5, row)))
+                                     "latent_heat_in[J],relative_residual[1],"
+                                     "latent_heat_released[J],latent_heat_deferred[J]",
+                                     7, row)))
     return rc;
   if (s->nprobes) {
     double prow[Q_MAX_PROBES + 1];
@@ -721,19 +822,20 @@ typedef struct QCheckHeader {
   uint64_t magic;
   int64_t nn, n;
   double time;
-  int64_t q_dirty;
+  double h_next;
 } QCheckHeader;
 
 #define CK_ARRAYS(X)                                                                     \
   X(s->y, s->fe.n) X(s->ydot, s->fe.n) X(s->tprev, nn) X(s->rprev, nn) X(s->q, nn) X(s->vr, nn) X(s->t800, nn) \
-  X(s->t500, nn)
+  X(s->t500, nn) X(s->deferred, nn)
 
 static int quench_checkpoint(WearEffect *e, void *state, WearBlob *out) {
   QuenchState *s = state;
   if (!s->built)
     return wear_effect_error(e, WEAR_ERR_STATE, "checkpoint before a successful setup");
   const int64_t nn = s->nn;
-  QCheckHeader h = {Q_CHECKPOINT_MAGIC, nn, s->fe.n, s->time, s->q_dirty};
+  QCheckHeader h = {Q_CHECKPOINT_MAGIC, nn, s->fe.n, s->time, s->h_next};
+  s->restart_next = 1; /* the restored run restarts here: so does this one */
   int rc = wear_blob_append(out, &h, sizeof h);
 #define X(arr, cnt) if (!rc) rc = wear_blob_append(out, arr, (size_t)(cnt) * sizeof(double));
   CK_ARRAYS(X)
@@ -748,7 +850,7 @@ static int quench_restore(WearEffect *e, void *state, const void *data, size_t n
   if (!s->built)
     return wear_effect_error(e, WEAR_ERR_STATE, "restore before a successful setup");
   const int64_t nn = s->nn;
-  size_t want = sizeof(QCheckHeader) + (size_t)(2 * s->fe.n + 6 * nn) * sizeof(double) +
+  size_t want = sizeof(QCheckHeader) + (size_t)(2 * s->fe.n + 7 * nn) * sizeof(double) +
                 (size_t)nn * sizeof *s->ph;
   QCheckHeader h;
   if (n != want)
@@ -768,11 +870,8 @@ static int quench_restore(WearEffect *e, void *state, const void *data, size_t n
 #undef X
   memcpy(s->ph, p, (size_t)nn * sizeof *s->ph);
   s->time = h.time;
-  s->q_dirty = 0;
-  char err[512];
-  int rc = q_solver_reinit(s->solver, s->time, s->y, s->ydot, err, sizeof err);
-  if (rc)
-    return wear_effect_error(e, rc, "%s", err);
+  s->h_next = h.h_next;
+  s->restart_next = 1; /* as the checkpointed run did at this boundary */
   for (int64_t i = 0; i < nn; i++)
     s->heat.T[i] = q_capacity_t(&s->cap, s->y[i]);
   return write_fields(e, s->scene, s);

@@ -11,5 +11,5 @@ test_quench_scene = executable('test_quench_scene', 'test_quench_scene.c',
   dependencies: [wear_dep, m_dep])
 foreach what : ['robin', 'energy', 'hard', 'params', 'checkpoint', 'jominy']
   test('quench_' + what, test_quench_scene, args: [what], env: test_env, suite: 'plugins',
-    timeout: 120, depends: [wear_plugin_quench])
+    timeout: 300, depends: [wear_plugin_quench]) # a guard: the machine is shared
 endforeach

@@ -300,6 +300,8 @@ static int quench_scene(WearCtx *ctx, WearMesh **m, const char *cooled, const ch
   wear_effect_set_string(e, "cooled", cooled);
   wear_effect_set_string(e, "insulated", insulated);
   wear_effect_set_real(e, "dt", dt);
+  if (getenv("QUENCH_LATENT_TOL")) /* experiments; the tests use the default */
+    wear_effect_set_real(e, "latent_tolerance", atof(getenv("QUENCH_LATENT_TOL")));
   *out = s;
   *eout = e;
   return WEAR_OK;
@@ -321,16 +323,33 @@ static void test_energy(WearCtx *ctx) {
   const double *d;
   const char *cols;
   CHECK_OK(ctx, wear_scene_series(s, "quench.energy", &nrows, &ncols, &d, &cols));
-  CHECK(nrows == 240 && ncols == 5);
+  CHECK(nrows == 240 && ncols == 7);
+  double released = 0, lag = 0;
   for (int64_t i = 0; i < nrows; i++) {
     latent += d[i * ncols + 3];
+    released += d[i * ncols + 5];
     worst = fmax(worst, fabs(d[i * ncols + 4]));
+    lag = fmax(lag, fabs(d[i * ncols + 6]));
+    if (getenv("QUENCH_ROWS"))
+      printf("row %g: in %.4f released %.4f deferred %.4f\n", d[i * ncols], d[i * ncols + 3],
+             d[i * ncols + 5], d[i * ncols + 6]);
   }
+  const double deferred = d[(nrows - 1) * ncols + 6];
+  printf("energy: latent heat released by the phases %.4f J, received by the heat equation "
+         "%.4f J, deferred at the end %.3g J, most deferred after a step %.3g J\n", released,
+         latent, deferred, lag);
   printf("energy: 25CrMo4 cylinder 10 x 20 mm in water, 120 s: worst step residual %.2e, latent "
          "heat released %.1f J\n",
          worst, latent);
   CHECK(worst < 1e-6);
   CHECK(latent > 0);
+  /* The latent heat enters the step that releases it; what a step leaves over (a change of T
+   * below latent_tolerance = 0.1 K at every node) is deferred to the next, so: the books
+   * close to round-off (released = received + deferred; 1e-9 relative: sums of 240 steps of
+   * ~20 J), and the deferred heat never exceeds 0.1 K times the bar's heat capacity
+   * (pi 0.01^2 0.02 m^3 x the largest rho c_p of the table, 7850 x 743 J/(m^3 K) = 36.6 J/K). */
+  CHECK(fabs(released - latent - deferred) <= 1e-9 * released);
+  CHECK(lag <= 0.1 * M_PI * 0.01 * 0.01 * 0.02 * 7850 * 743);
   const char *ph[] = {"ferrite", "pearlite", "bainite", "martensite", "austenite"};
   WearField *f[5], *T, *hv;
   for (int k = 0; k < 5; k++)
@@ -428,18 +447,26 @@ static void test_hard(WearCtx *ctx) {
   const double *d;
   const char *cols;
   CHECK_OK(ctx, wear_scene_series(s, "quench.probes", &nrows, &ncols, &d, &cols));
-  int monotone = 1;
-  double lo = INFINITY, hi = -INFINITY;
+  double lo = INFINITY, hi = -INFINITY, rise = 0, rise_t = 0, rise_T = 0;
   for (int64_t i = 1; i < nrows; i++)
     for (int c = 1; c < ncols; c++) {
-      monotone &= d[i * ncols + c] <= d[(i - 1) * ncols + c] + 1e-6;
+      double up = d[i * ncols + c] - d[(i - 1) * ncols + c];
+      if (up > rise) {
+        rise = up;
+        rise_t = d[i * ncols];
+        rise_T = d[i * ncols + c];
+      }
       lo = fmin(lo, d[i * ncols + c]);
       hi = fmax(hi, d[i * ncols + c]);
     }
-  printf("hard: step in h at 773 K: probes %s, %lld rows, T in [%.2f, %.2f] K, monotone %d\n",
-         cols, (long long)nrows, lo, hi, monotone);
-  CHECK(monotone); /* recalescence aside (latent heat small here), a quench only cools */
-  CHECK(lo >= T_BATH - 1e-3);
+  printf("hard: step in h at 773 K: probes %s, %lld rows, T in [%.4f, %.4f] K, largest rise "
+         "%.4g K (at %g s, %.2f K)\n", cols, (long long)nrows, lo, hi, rise, rise_t, rise_T);
+  /* A quench only cools, here with no recalescence at the probes (monotone to 1e-6 K when
+   * the latent heat lagged a step), and nothing goes below the bath.  The tolerance of both
+   * is latent_tolerance (0.1 K): the latent source of a step is settled to it, and what is
+   * left over, of either sign, enters the next step. */
+  CHECK(rise <= 0.1);
+  CHECK(lo >= T_BATH - 0.1);
   wear_scene_destroy(&s);
 }
 
@@ -576,10 +603,11 @@ static void test_jominy(WearCtx *ctx) {
 
 /* ---- checkpoint ------------------------------------------------------------------------ */
 static void test_checkpoint(WearCtx *ctx) {
-  /* 10 steps, checkpoint, 10 more; then load the checkpoint, set up, 10 steps: the fields
-   * must match the straight run to within the integration tolerance, not bit for bit: the
-   * checkpoint holds y and y' but not IDA's step history (SUNDIALS has no public API for it),
-   * so the restarted run begins again at order 1. */
+  /* 10 steps, checkpoint, 10 more; then load the checkpoint, set up, 10 steps: every field
+   * must equal the straight run's bit for bit.  Both runs restart IDA (order 1, the stored
+   * initial step, a fresh KLU factorisation) at every output boundary, so the state after a
+   * boundary is a function of what the checkpoint holds.  Latent heat is on (25CrMo4 in
+   * water, the transformation runs during the 20 s), so the repeated passes are covered. */
   WearMesh *m;
   WearScene *s, *r = NULL;
   WearEffect *e;
@@ -597,21 +625,25 @@ static void test_checkpoint(WearCtx *ctx) {
     CHECK_OK(ctx, wear_scene_setup(r));
     for (int i = 0; i < 10; i++)
       CHECK_OK(ctx, wear_scene_step(r));
-    const char *names[] = {"temperature", "martensite", "bainite", "hardness", "t85"};
-    for (int k = 0; k < 5; k++) {
+    const char *names[] = {"temperature", "ferrite", "pearlite", "bainite", "martensite",
+                           "austenite", "hardness", "cooling_rate_700", "t85"};
+    double mart = 0;
+    for (int k = 0; k < 9; k++) {
       WearField *a, *b;
       CHECK_OK(ctx, wear_scene_field(s, names[k], &a));
       CHECK_OK(ctx, wear_scene_field(r, names[k], &b));
-      double worst = 0;
-      for (int64_t i = 0; i < wear_field_count(a); i++) {
-        double x = wear_field_data(a)[i], y = wear_field_data(b)[i];
-        if (!(isnan(x) && isnan(y)))
-          worst = fmax(worst, fabs(x - y));
-      }
-      printf("checkpoint: %s differs by at most %g after the restart\n", names[k], worst);
-      static const double tol[5] = {0.05, 1e-4, 1e-4, 0.5, 0.01}; /* K, 1, 1, HV, s */
-      CHECK(worst <= tol[k]);
+      int64_t n = wear_field_count(a), differ = 0;
+      CHECK(n == wear_field_count(b));
+      for (int64_t i = 0; i < n; i++)
+        differ += memcmp(&wear_field_data(a)[i], &wear_field_data(b)[i], sizeof(double)) != 0;
+      if (k == 4)
+        for (int64_t i = 0; i < n; i++)
+          mart = fmax(mart, wear_field_data(a)[i]);
+      printf("checkpoint: %s: %lld of %lld values differ after the restart\n", names[k],
+             (long long)differ, (long long)n);
+      CHECK(differ == 0);
     }
+    CHECK(mart > 0.5); /* the transformation did run across the checkpoint */
     wear_scene_destroy(&r);
   }
   remove(path);
@@ -736,6 +768,8 @@ int main(int argc, char **argv) {
   if (wear_ctx_create(&ctx))
     return 1;
   const char *mode = argc > 1 ? argv[1] : "robin";
+  if (getenv("QUENCH_DEBUG")) /* the plugin's per-step log on stderr */
+    wear_ctx_set_log(ctx, log_stderr, NULL, WEAR_LOG_DEBUG);
   if (!strcmp(mode, "robin"))
     test_robin(ctx);
   else if (!strcmp(mode, "energy"))
@@ -749,8 +783,6 @@ int main(int argc, char **argv) {
   else if (!strcmp(mode, "jominy"))
     test_jominy(ctx);
   else if (!strcmp(mode, "one") && argc > 5) { /* one geometry order n rtol: a single run */
-    if (getenv("QUENCH_DEBUG"))
-      wear_ctx_set_log(ctx, log_stderr, NULL, WEAR_LOG_DEBUG);
     Result r;
     int g = atoi(argv[2]);
     CHECK_OK(ctx, run_robin(ctx, g, atoi(argv[3]), atoi(argv[4]), 1500, atof(argv[5]), 2.0,
