@@ -602,15 +602,33 @@ void q_heat_free(QHeat *h) {
 static void eval_state(QHeat *h, const double *y) {
   const QFe *fe = h->fe;
   for (int64_t i = 0; i < fe->nnodes; i++) {
-    h->T[i] = q_capacity_t(h->cap, y[i]);
-    h->ic[i] = 1.0 / q_capacity_c(h->cap, h->T[i]);
+    if (h->frac) {
+      const double *f = h->frac + i * h->nphase;
+      h->T[i] = q_capmix_t(h->caps, h->nphase, f, y[i]);
+      h->ic[i] = 1.0 / q_capmix_c(h->caps, h->nphase, f, h->T[i]);
+    } else {
+      h->T[i] = q_capacity_t(h->cap, y[i]);
+      h->ic[i] = 1.0 / q_capacity_c(h->cap, h->T[i]);
+    }
     if (fe->bsum[i] > 0)
       h->g[i] = q_boundary_g(h->bc, h->T[i], &h->dg[i]);
   }
   for (int64_t t = 0; t < fe->ntets; t++) {
     const int64_t *c = fe->tets + t * fe->npe;
     double tm = 0.25 * (h->T[c[0]] + h->T[c[1]] + h->T[c[2]] + h->T[c[3]]);
-    h->kel[t] = q_table_eval(h->k, tm);
+    if (h->frac) {
+      double k = 0;
+      for (int p = 0; p < h->nphase; p++) {
+        double fm = 0;
+        for (int a = 0; a < 4; a++)
+          fm += 0.25 * h->frac[c[a] * h->nphase + p];
+        if (fm != 0) /* most elements hold two or three phases */
+          k += fm * q_table_eval(&h->ks[p], tm);
+      }
+      h->kel[t] = k;
+    } else {
+      h->kel[t] = q_table_eval(h->k, tm);
+    }
   }
 }
 

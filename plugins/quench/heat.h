@@ -41,6 +41,12 @@ double q_capacity_c(const QCapacity *cap, double T);
 double q_capacity_h(const QCapacity *cap, double T);
 double q_capacity_t(const QCapacity *cap, double H);
 
+/* Mixtures by volume fraction f[0..np-1] of capacities built on the same grid:
+ * C = sum f_p C_p(T), H = sum f_p H_p(T), and T from H (exact, as q_capacity_t). */
+double q_capmix_c(const QCapacity *caps, int np, const double *f, double T);
+double q_capmix_h(const QCapacity *caps, int np, const double *f, double T);
+double q_capmix_t(const QCapacity *caps, int np, const double *f, double H);
+
 /* Boundary flux density g(T) (W/m^2, positive into the part) and dg/dT. */
 typedef struct QBoundary {
   QTable h;         /* heat-transfer coefficient W/(m^2 K) against surface temperature */
@@ -91,6 +97,13 @@ typedef struct QHeat {
   const QTable *k;          /* conductivity W/(m K) */
   const QBoundary *bc;
   const double *q;          /* latent source W/m^3 per node (or NULL) */
+  /* Per-phase properties (frac NULL: cap and k above for every node).  frac holds nphase
+   * volume fractions per node; C and k are their linear mixtures of caps[p] and ks[p], k per
+   * element at the mean corner temperature and fractions. */
+  int nphase;
+  const double *frac;
+  const QCapacity *caps;
+  const QTable *ks;
   double *T, *kel, *g, *dg, *ic; /* work: nodal T, element k, g, dg/dT, 1/C */
 } QHeat;
 

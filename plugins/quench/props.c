@@ -126,6 +126,51 @@ double q_capacity_t(const QCapacity *cap, double H) {
   return cap->t0 + lo * cap->dt + s;
 }
 
+/* Mixtures: every capacity of a set shares the grid of q_capacity_build, so the mixture
+ * sum f_p C_p is again piecewise linear on it and sum f_p H_p its exact integral. */
+double q_capmix_c(const QCapacity *caps, int np, const double *f, double T) {
+  double c = 0;
+  for (int p = 0; p < np; p++)
+    c += f[p] * q_capacity_c(&caps[p], T);
+  return c;
+}
+
+double q_capmix_h(const QCapacity *caps, int np, const double *f, double T) {
+  double h = 0;
+  for (int p = 0; p < np; p++)
+    h += f[p] * q_capacity_h(&caps[p], T);
+  return h;
+}
+
+static double mix_at(const QCapacity *caps, int np, const double *f, int k, int what) {
+  double v = 0;
+  for (int p = 0; p < np; p++)
+    v += f[p] * (what ? caps[p].h[k] : caps[p].c[k]);
+  return v;
+}
+
+double q_capmix_t(const QCapacity *caps, int np, const double *f, double H) {
+  const QCapacity *g = &caps[0];
+  const int n = g->n;
+  if (H <= 0)
+    return g->t0 + H / mix_at(caps, np, f, 0, 0);
+  double htop = mix_at(caps, np, f, n - 1, 1);
+  if (H >= htop)
+    return g->t0 + (n - 1) * g->dt + (H - htop) / mix_at(caps, np, f, n - 1, 0);
+  int lo = 0, hi = n - 1;
+  while (hi - lo > 1) {
+    int mid = (lo + hi) / 2;
+    if (mix_at(caps, np, f, mid, 1) <= H)
+      lo = mid;
+    else
+      hi = mid;
+  }
+  double dh = H - mix_at(caps, np, f, lo, 1), c0 = mix_at(caps, np, f, lo, 0);
+  double a = (mix_at(caps, np, f, lo + 1, 0) - c0) / g->dt;
+  double s = 2.0 * dh / (c0 + sqrt(c0 * c0 + 2.0 * a * dh));
+  return g->t0 + lo * g->dt + s;
+}
+
 double q_boundary_g(const QBoundary *b, double T, double *dgdT) {
   double h = b->h_scale * q_table_eval(&b->h, T);
   double dh = b->h_scale * q_table_slope(&b->h, T);

@@ -22,6 +22,9 @@
 
 #define Q_KELVIN 273.15
 #define Q_MAX_PROBES 64
+#define Q_NPHASE_ALL 5 /* austenite + the four products */
+static const char *const phase_name[Q_NPHASE_ALL] = {"austenite", "ferrite", "pearlite",
+                                                     "bainite", "martensite"};
 /* Fourier number alpha dt / dx^2 of the first output step over the cooled surface's node
  * spacing above which the consistent 10-node slab stayed within 0.01 K of [bath, start] at
  * h = 1e5 W/(m^2 K), Bi = 67 (bench/quench_accuracy.py, study "shock": 0.98 -> 0.008 K,
@@ -75,7 +78,7 @@ static const WearParamSpec params[] = {
   {"latent_tolerance", WEAR_PARAM_REAL, "K", 0.1, NULL, 0, 100, 1, 0, NULL,
    "the latent heat enters the step it is released in: the step is integrated again until "
    "the corrected source changes no temperature by more than this"},
-  {"latent_passes", WEAR_PARAM_INT, "1", 30, NULL, 1, 1000, 0, 0, NULL,
+  {"latent_passes", WEAR_PARAM_INT, "1", 6, NULL, 1, 1000, 0, 0, NULL,
    "most integrations of one step while its latent heat settles (then the run stops)"},
   {"metallurgy", WEAR_PARAM_BOOL, "", 1, NULL, 0, 1, 0, 0, NULL,
    "compute phases and hardness (off: temperature only, any material)"},
@@ -106,6 +109,12 @@ typedef struct QuenchState {
   QFe fe;
   QTable k, rho, cp;
   QCapacity cap;
+  /* per-phase properties (austenite, ferrite, pearlite, bainite, martensite): used when the
+   * steel names any thermal.<phase>.* key; the others take the common tables */
+  int per_phase;
+  QTable kp[Q_NPHASE_ALL], rhop[Q_NPHASE_ALL], cpp[Q_NPHASE_ALL];
+  QCapacity capp[Q_NPHASE_ALL];
+  double *frac; /* nn x Q_NPHASE_ALL volume fractions in that order */
   QBoundary bc;
   QHeat heat;
   QSolver *solver;
@@ -141,6 +150,13 @@ static void state_clear(QuenchState *s) {
   q_table_free(&s->k);
   q_table_free(&s->rho);
   q_table_free(&s->cp);
+  for (int p = 0; p < Q_NPHASE_ALL; p++) {
+    q_table_free(&s->kp[p]);
+    q_table_free(&s->rhop[p]);
+    q_table_free(&s->cpp[p]);
+    q_capacity_free(&s->capp[p]);
+  }
+  free(s->frac);
   q_table_free(&s->bc.h);
   q_capacity_free(&s->cap);
   free(s->kin);
@@ -293,6 +309,61 @@ static double material_real_or(const WearMaterial *m, const char *key, double de
   return def;
 }
 
+static int has_table(const WearMaterial *m, const char *key) {
+  char kt[160];
+  snprintf(kt, sizeof kt, "%s.temperature", key);
+  return has_key(m, key) || has_key(m, kt);
+}
+
+static int copy_table(WearEffect *e, const QTable *from, QTable *to) {
+  to->n = from->n;
+  to->t = malloc((size_t)from->n * sizeof *to->t);
+  to->v = malloc((size_t)from->n * sizeof *to->v);
+  if (!to->t || !to->v)
+    return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory for a property table");
+  memcpy(to->t, from->t, (size_t)from->n * sizeof *to->t);
+  memcpy(to->v, from->v, (size_t)from->n * sizeof *to->v);
+  return WEAR_OK;
+}
+
+/* thermal.<phase>.conductivity | specific_heat | density, each a constant or a table; a
+ * phase without its own key takes the steel's common table. */
+static int read_phase_tables(WearEffect *e, const WearMaterial *m, QuenchState *s) {
+  static const char *const what[3] = {"conductivity", "specific_heat", "density"};
+  static const char *const unit[3] = {"W/(m K)", "J/(kg K)", "kg/m^3"};
+  static const double lo[3] = {1e-3, 1, 1}, hi[3] = {1e4, 1e5, 1e5};
+  const QTable *common[3] = {&s->k, &s->cp, &s->rho};
+  s->per_phase = 0;
+  for (int p = 0; p < Q_NPHASE_ALL; p++)
+    for (int w = 0; w < 3; w++) {
+      char key[128];
+      snprintf(key, sizeof key, "thermal.%s.%s", phase_name[p], what[w]);
+      s->per_phase |= has_table(m, key);
+    }
+  if (!s->per_phase)
+    return WEAR_OK;
+  for (int p = 0; p < Q_NPHASE_ALL; p++) {
+    QTable *dst[3] = {&s->kp[p], &s->cpp[p], &s->rhop[p]};
+    for (int w = 0; w < 3; w++) {
+      char key[128];
+      snprintf(key, sizeof key, "thermal.%s.%s", phase_name[p], what[w]);
+      int rc = has_table(m, key) ? read_table(e, m, key, unit[w], lo[w], hi[w], dst[w])
+                                 : copy_table(e, common[w], dst[w]);
+      if (rc)
+        return rc;
+    }
+    if (q_capacity_build(&s->capp[p], &s->rhop[p], &s->cpp[p]))
+      return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory for the heat-capacity table");
+  }
+  return WEAR_OK;
+}
+
+static void phase_fractions(const QPhaseState *p, double f[Q_NPHASE_ALL]) {
+  f[0] = q_phase_austenite(p);
+  for (int k = 0; k < Q_NPHASE; k++)
+    f[1 + k] = p->x[k];
+}
+
 /* ---- regions -------------------------------------------------------------------------------- */
 static int region_in(const char *list, const char *name) {
   size_t n = strlen(name);
@@ -437,6 +508,8 @@ static int quench_setup(WearEffect *e, void *state, WearScene *scene) {
     return rc;
   if (q_capacity_build(&s->cap, &s->rho, &s->cp))
     return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory for the heat-capacity table");
+  if ((rc = read_phase_tables(e, steel, s)))
+    return rc;
   /* boundary */
   s->bc.h_scale = wear_effect_real(e, "h_scale");
   s->bc.emissivity = wear_effect_real(e, "emissivity");
@@ -553,8 +626,22 @@ static int quench_setup(WearEffect *e, void *state, WearScene *scene) {
     return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory for %lld nodes", (long long)nn);
   }
   s->heat.q = s->latent ? s->q : NULL;
-  const double h0 = q_capacity_h(&s->cap, s->t_start);
-  const double atol_e = wear_effect_real(e, "atol") * q_capacity_c(&s->cap, s->t_start);
+  if (s->per_phase) { /* every node starts as austenite */
+    s->frac = calloc(nn * Q_NPHASE_ALL, sizeof *s->frac);
+    if (!s->frac) {
+      free(atol);
+      return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory for %lld nodes", (long long)nn);
+    }
+    for (size_t i = 0; i < nn; i++)
+      s->frac[i * Q_NPHASE_ALL] = 1.0;
+    s->heat.nphase = Q_NPHASE_ALL;
+    s->heat.frac = s->frac;
+    s->heat.caps = s->capp;
+    s->heat.ks = s->kp;
+  }
+  const QCapacity *cap0 = s->per_phase ? &s->capp[0] : &s->cap;
+  const double h0 = q_capacity_h(cap0, s->t_start);
+  const double atol_e = wear_effect_real(e, "atol") * q_capacity_c(cap0, s->t_start);
   for (size_t i = 0; i < nn; i++) {
     s->y[i] = h0;
     atol[i] = atol_e;
@@ -626,8 +713,12 @@ static void phases_trial(QuenchState *s, double dt, int pass) {
   }
 }
 
-/* Accept the step: the trial phases, the cooling rate at 700 degC (K/h) and t8/5. */
-static void commit_step(QuenchState *s, double t0, double dt) {
+/* Accept the step: the trial phases, the cooling rate at 700 degC (K/h) and t8/5.  With
+ * per-phase properties the nodal enthalpy is re-based on the new phase mixture at the same
+ * temperature, e = sum f_p H_p(T): so C(T, f) dT/dt = div(k grad T) + latent source holds
+ * across the change, T and dT/dt stay continuous; the shift is no heat flow (it goes to its
+ * own column of the energy series) and IDA restarts at the next step.  Returns the shift, J. */
+static double commit_step(QuenchState *s, double t0, double dt) {
   static const double T700 = 700 + Q_KELVIN, T800 = 800 + Q_KELVIN, T500 = 500 + Q_KELVIN;
   for (int64_t i = 0; i < s->nn; i++) {
     const double Ta = s->tprev[i], Tb = s->heat.T[i];
@@ -644,6 +735,24 @@ static void commit_step(QuenchState *s, double t0, double dt) {
     s->tprev[i] = Tb;
   }
   memcpy(s->ph, s->ph_new, (size_t)s->nn * sizeof *s->ph);
+  double shift = 0;
+  if (!s->per_phase)
+    return 0;
+  for (int64_t i = 0; i < s->nn; i++) {
+    double f[Q_NPHASE_ALL], *old = s->frac + i * Q_NPHASE_ALL;
+    phase_fractions(&s->ph[i], f);
+    if (!memcmp(f, old, sizeof f))
+      continue;
+    const double T = s->heat.T[i];
+    const double c_old = q_capmix_c(s->capp, Q_NPHASE_ALL, old, T);
+    memcpy(old, f, sizeof f);
+    const double y_new = q_capmix_h(s->capp, Q_NPHASE_ALL, f, T);
+    shift += s->fe.w[i] * (y_new - s->y[i]);
+    s->y[i] = y_new;
+    s->ydot[i] *= q_capmix_c(s->capp, Q_NPHASE_ALL, f, T) / c_old;
+    s->restart_next = 1;
+  }
+  return shift;
 }
 
 /* The exact solution keeps every temperature in [bath, start] (maximum principle; latent heat
@@ -772,7 +881,7 @@ static int quench_step(WearEffect *e, void *state, WearScene *scene, double *adv
       s->q[i] += omega * s->rres[i] / (dt * s->heat.ic[i]);
   }
   s->h_next = q_solver_last_step(s->solver);
-  s->restart_next = 0;
+  s->restart_next = 0; /* commit_step may set it again */
   s->passes += pass + 1;
   {
     long ns, nf, nj, ne;
@@ -793,16 +902,17 @@ static int quench_step(WearEffect *e, void *state, WearScene *scene, double *adv
   }
   const double qb = s->y[nn] - qb0, de = e1 - e0;
   double scale = fmax(fmax(fabs(de), fabs(qb)), fmax(fabs(ql), 1e-300));
-  double row[7] = {t1, de, qb, ql, (de + qb - ql) / scale, qp, qd};
+  double row[8] = {t1, de, qb, ql, (de + qb - ql) / scale, qp, qd, 0};
   if (s->bounds && (rc = check_bounds(e, s, t1)))
     return rc;
-  commit_step(s, t0, dt);
+  row[7] = commit_step(s, t0, dt);
   s->time = t1;
   if ((rc = wear_scene_series_append(scene, s->energy_series,
                                      "time[s],enthalpy_change[J],boundary_heat_out[J],"
                                      "latent_heat_in[J],relative_residual[1],"
-                                     "latent_heat_released[J],latent_heat_deferred[J]",
-                                     7, row)))
+                                     "latent_heat_released[J],latent_heat_deferred[J],"
+                                     "phase_enthalpy_shift[J]",
+                                     8, row)))
     return rc;
   if (s->nprobes) {
     double prow[Q_MAX_PROBES + 1];
@@ -872,8 +982,10 @@ static int quench_restore(WearEffect *e, void *state, const void *data, size_t n
   s->time = h.time;
   s->h_next = h.h_next;
   s->restart_next = 1; /* as the checkpointed run did at this boundary */
-  for (int64_t i = 0; i < nn; i++)
-    s->heat.T[i] = q_capacity_t(&s->cap, s->y[i]);
+  if (s->per_phase)
+    for (int64_t i = 0; i < nn; i++)
+      phase_fractions(&s->ph[i], s->frac + i * Q_NPHASE_ALL);
+  q_heat_state(&s->heat, s->y);
   return write_fields(e, s->scene, s);
 }
 

@@ -1,5 +1,5 @@
-/* Formula tests of the quench plugin's metallurgy and hardness (metallurgy.c and hardness.c are
- * compiled into this executable).  Reference values are worked by hand from the published
+/* Formula tests of the quench plugin's metallurgy, hardness and property mixtures
+ * (metallurgy.c, hardness.c and props.c are compiled into this executable).  Reference values are worked by hand from the published
  * formulas for 25CrMo4 at the composition of data/materials/steel/25CrMo4.toml (C 0.25, Si 0.25,
  * Mn 0.75, Cr 1.05, Mo 0.22 wt%); each CHECK says where its number comes from. */
 #include <math.h>
@@ -7,6 +7,7 @@
 
 #include "../check.h"
 #include "hardness.h"
+#include "heat.h"
 #include "metallurgy.h"
 
 static const QComposition steel = {.C = 0.25, .Si = 0.25, .Mn = 0.75, .Cr = 1.05, .Mo = 0.22};
@@ -120,7 +121,36 @@ static void validity(void) {
   CHECK(q_composition_check(&c, msg, sizeof msg) == -1);
 }
 
+/* Per-phase capacities mixed by volume fraction: C = sum f_p rho_p c_p(T), H = sum f_p H_p(T),
+ * and T(H) inverts the mixture.  Two phases: A constant (7800 x 500), B with c_p linear from
+ * 400 J/(kg K) at 0 K to 800 at 1000 K (rho 7900), so by hand C_B(T) = 7900 (400 + 0.4 T) and
+ * H_B(T) = 7900 (400 T + 0.2 T^2). */
+static void mixtures(void) {
+  double t2[2] = {0, 1000}, cb[2] = {400, 800}, ra = 7800, ca = 500, rb = 7900;
+  QTable rhoA = {1, &t2[0], &ra}, cpA = {1, &t2[0], &ca}, rhoB = {1, &t2[0], &rb},
+         cpB = {2, t2, cb};
+  QCapacity caps[2];
+  CHECK(q_capacity_build(&caps[0], &rhoA, &cpA) == 0);
+  CHECK(q_capacity_build(&caps[1], &rhoB, &cpB) == 0);
+  const double f[2] = {0.3, 0.7}, T = 812.345;
+  const double cB = 7900 * (400 + 0.4 * T), hB = 7900 * (400 * T + 0.2 * T * T);
+  /* exact on the 1 K grid for C linear in T: round-off of sums of ~1e9 J/m^3 */
+  CHECK_CLOSE(q_capmix_c(caps, 2, f, T), 0.3 * 3.9e6 + 0.7 * cB, 1e-6, "mixed C by hand");
+  CHECK_CLOSE(q_capmix_h(caps, 2, f, T), 0.3 * 3.9e6 * T + 0.7 * hB, 1e-3, "mixed H by hand");
+  /* T(H(T)) = T: the quadratic in the cell solved without cancellation, 1e-9 K */
+  for (double Tk = 250; Tk < 1400; Tk += 37.3)
+    CHECK_CLOSE(q_capmix_t(caps, 2, f, q_capmix_h(caps, 2, f, Tk)), Tk, 1e-9, "T(H) inverts");
+  /* the pure limits are the single tables */
+  const double fa[2] = {1, 0}, fb[2] = {0, 1};
+  CHECK_CLOSE(q_capmix_t(caps, 2, fa, 3.9e6 * T), q_capacity_t(&caps[0], 3.9e6 * T), 1e-12,
+              "all-A limit");
+  CHECK_CLOSE(q_capmix_t(caps, 2, fb, hB), q_capacity_t(&caps[1], hB), 1e-12, "all-B limit");
+  q_capacity_free(&caps[0]);
+  q_capacity_free(&caps[1]);
+}
+
 int main(void) {
+  mixtures();
   transformation_temperatures();
   kinetics();
   hardness();

@@ -137,14 +137,42 @@ static int make_mesh(WearCtx *ctx, int geom, int order, int n, WearMesh **out,
   return rc;
 }
 
+/* 0: one set of tables; 1: the given values as austenite's own keys and wrong common ones
+ * (what only the other phases would use); 2: the given values both common and for every
+ * phase, with the composition of 25CrMo4 (metallurgy possible); 3: one set of tables with
+ * that composition. */
+static int const_steel_phases = 0;
+
 static int add_const_steel(WearScene *s, double k, double rho, double cp) {
   WearMaterial *m;
   int rc = wear_material_create(wear_scene_ctx(s), "const", "steel", &m);
   if (rc)
     return rc;
-  wear_material_set(m, "thermal.conductivity", "W/(m K)", 1, &k);
-  wear_material_set(m, "density", "kg/m^3", 1, &rho);
-  wear_material_set(m, "thermal.specific_heat", "J/(kg K)", 1, &cp);
+  static const char *const phase[5] = {"austenite", "ferrite", "pearlite", "bainite",
+                                       "martensite"};
+  double wrong[3] = {99, 7000, 900};
+  const int own = const_steel_phases == 1;
+  wear_material_set(m, "thermal.conductivity", "W/(m K)", 1, own ? &wrong[0] : &k);
+  wear_material_set(m, "density", "kg/m^3", 1, own ? &wrong[1] : &rho);
+  wear_material_set(m, "thermal.specific_heat", "J/(kg K)", 1, own ? &wrong[2] : &cp);
+  for (int p = 0; p < (const_steel_phases == 1 ? 1 : const_steel_phases == 2 ? 5 : 0); p++) {
+    char key[96];
+    snprintf(key, sizeof key, "thermal.%s.conductivity", phase[p]);
+    wear_material_set(m, key, "W/(m K)", 1, &k);
+    snprintf(key, sizeof key, "thermal.%s.density", phase[p]);
+    wear_material_set(m, key, "kg/m^3", 1, &rho);
+    snprintf(key, sizeof key, "thermal.%s.specific_heat", phase[p]);
+    wear_material_set(m, key, "J/(kg K)", 1, &cp);
+  }
+  if (const_steel_phases >= 2) {
+    static const char *const el[5] = {"C", "Si", "Mn", "Cr", "Mo"};
+    static const double wt[5] = {0.25, 0.25, 0.75, 1.05, 0.22};
+    for (int i = 0; i < 5; i++) {
+      char key[32];
+      snprintf(key, sizeof key, "composition.%s", el[i]);
+      wear_material_set(m, key, "wt%", 1, &wt[i]);
+    }
+  }
   rc = wear_scene_add_material(s, m);
   wear_material_destroy(&m);
   return rc;
@@ -300,8 +328,6 @@ static int quench_scene(WearCtx *ctx, WearMesh **m, const char *cooled, const ch
   wear_effect_set_string(e, "cooled", cooled);
   wear_effect_set_string(e, "insulated", insulated);
   wear_effect_set_real(e, "dt", dt);
-  if (getenv("QUENCH_LATENT_TOL")) /* experiments; the tests use the default */
-    wear_effect_set_real(e, "latent_tolerance", atof(getenv("QUENCH_LATENT_TOL")));
   *out = s;
   *eout = e;
   return WEAR_OK;
@@ -323,7 +349,7 @@ static void test_energy(WearCtx *ctx) {
   const double *d;
   const char *cols;
   CHECK_OK(ctx, wear_scene_series(s, "quench.energy", &nrows, &ncols, &d, &cols));
-  CHECK(nrows == 240 && ncols == 7);
+  CHECK(nrows == 240 && ncols == 8);
   double released = 0, lag = 0;
   for (int64_t i = 0; i < nrows; i++) {
     latent += d[i * ncols + 3];
@@ -377,6 +403,77 @@ static void test_energy(WearCtx *ctx) {
   CHECK(mart > 0.8);               /* and mostly martensite */
   CHECK(hmin > 400 && hmax < 560); /* the log10 Maynier martensite of 0.25 C */
   wear_scene_destroy(&s);
+}
+
+/* ---- per-phase properties ------------------------------------------------------------- */
+static void test_phases(WearCtx *ctx) {
+  Result one, mix;
+  /* All-austenite limit: metallurgy off keeps every node austenite, so a steel whose
+   * austenite has k 30, rho 7800, c_p 500 of its own (and 99, 7000, 900 as the common
+   * tables the other phases would take) must give the single-table run exactly: the mixture
+   * weights are 1 and 0, so every sum is the austenite value itself (bit for bit). */
+  CHECK_OK(ctx, run_robin(ctx, SLAB, 1, 20, 1500, 1e-7, 2.0, ref_times, 3, &one));
+  const_steel_phases = 1;
+  CHECK_OK(ctx, run_robin(ctx, SLAB, 1, 20, 1500, 1e-7, 2.0, ref_times, 3, &mix));
+  const_steel_phases = 0;
+  double diff = 0;
+  for (int k = 0; k < 3; k++)
+    diff = fmax(diff, fmax(fabs(one.centre[k] - mix.centre[k]),
+                           fabs(one.surface[k] - mix.surface[k])));
+  printf("phases: all-austenite limit: max |T - T_single| = %g K, analytic error %.4f K\n", diff,
+         max_error(&mix, ref_bi1[SLAB], 3));
+  CHECK(diff == 0);
+  CHECK(max_error(&mix, ref_bi1[SLAB], 3) < 0.2); /* P1 n = 20: 0.154 K (robin table) */
+  /* Same tables for every phase, metallurgy and latent heat on (25CrMo4's composition): the
+   * phases change, the mixture must not.  The enthalpy is re-based at each change (by
+   * round-off only) and IDA restarts there, so the two runs take different step sequences
+   * and settle each step's latent heat separately, each to latent_tolerance (0.1 K): they
+   * agree within that. */
+  WearMesh *m;
+  WearScene *sc[2];
+  WearEffect *e;
+  double tc[2] = {0, 0}, hv[2] = {0, 0};
+  for (int v = 0; v < 2; v++) {
+    const_steel_phases = v ? 2 : 3;
+    CHECK_OK(ctx, wear_mesh_cylinder(ctx, 0.01, 0.005, 3, 1, 1, &m));
+    CHECK_OK(ctx, quench_scene(ctx, &m, "side", "top,bottom", 1.0, &sc[v], &e));
+    CHECK_OK(ctx, add_const_steel(sc[v], 30, 7800, 500));
+    wear_effect_set_string(e, "steel", "const");
+    wear_effect_set_real(e, "rtol", 1e-7);
+    CHECK_OK(ctx, wear_scene_setup(sc[v]));
+    for (int i = 0; i < 60 && !check_failures; i++)
+      CHECK_OK(ctx, wear_scene_step(sc[v]));
+    if (check_failures)
+      return;
+    WearField *T, *H;
+    CHECK_OK(ctx, wear_scene_field(sc[v], "temperature", &T));
+    CHECK_OK(ctx, wear_scene_field(sc[v], "hardness", &H));
+    tc[v] = wear_field_data(T)[0];
+    hv[v] = wear_field_data(H)[0];
+  }
+  const_steel_phases = 0;
+  WearField *Ta, *Tb;
+  CHECK_OK(ctx, wear_scene_field(sc[0], "temperature", &Ta));
+  CHECK_OK(ctx, wear_scene_field(sc[1], "temperature", &Tb));
+  diff = 0;
+  for (int64_t i = 0; i < wear_field_count(Ta); i++)
+    diff = fmax(diff, fabs(wear_field_data(Ta)[i] - wear_field_data(Tb)[i]));
+  int64_t nrows;
+  int ncols;
+  const double *d;
+  const char *cols;
+  double shift = 0;
+  CHECK_OK(ctx, wear_scene_series(sc[1], "quench.energy", &nrows, &ncols, &d, &cols));
+  for (int64_t i = 0; i < nrows; i++)
+    shift = fmax(shift, fabs(d[i * ncols + 7]));
+  printf("phases: identical per-phase tables, 60 s with phases changing: max |dT| %.3g K "
+         "(node 0: %.4f vs %.4f K, %.1f vs %.1f HV), largest enthalpy shift of a step %.3g J\n",
+         diff, tc[0], tc[1], hv[0], hv[1], shift);
+  CHECK(diff < 0.1);
+  CHECK(hv[1] > 450); /* the phases did change: martensite formed */
+  CHECK(shift < 1e-6); /* the same H for every phase: round-off of ~1e3 J per node */
+  wear_scene_destroy(&sc[0]);
+  wear_scene_destroy(&sc[1]);
 }
 
 /* ---- hard cases ------------------------------------------------------------------------- */
@@ -774,6 +871,8 @@ int main(int argc, char **argv) {
     test_robin(ctx);
   else if (!strcmp(mode, "energy"))
     test_energy(ctx);
+  else if (!strcmp(mode, "phases"))
+    test_phases(ctx);
   else if (!strcmp(mode, "hard"))
     test_hard(ctx);
   else if (!strcmp(mode, "params"))
