@@ -143,19 +143,20 @@ def test_hv_to_hrc_refuses_outside_range(hv, match):
 
 # ---- jominy ---------------------------------------------------------------------------------
 # What the C Jominy test prints (same mesh 3 x 50 cells, 2499 nodes, same parameters, 1200 s):
-C_JOMINY_HV = (507, 507, 507, 475, 340, 340, 330, 325, 309, 301, 290, 274, 258)
+# (austenite's own thermal properties and the latent heat in the step it is released in).
+C_JOMINY_HV = (506, 506, 506, 482, 382, 382, 329, 320, 308, 299, 291, 278, 266)
 
 
 @pytest.fixture(scope="module")
 def jominy():
-    # About 23 s here (2 cores): 600 IDA outer steps of 2 s on the C test's 2499-node bar.
+    # About 55 s of CPU here: 600 IDA outer steps of 2 s on the C test's 2499-node bar.
     try:
         return quench.jominy()
     except pywear.PluginError as exc:  # pragma: no cover - a build without the plugin
         pytest.skip(f"quench plugin not available: {exc}")
 
 
-def test_jominy_curve_like_the_c_test(jominy):  # run time: the fixture's ~23 s
+def test_jominy_curve_like_the_c_test(jominy):  # run time: the fixture's ~55 s CPU
     hv = jominy["hardness_HV"]
     assert jominy["distances_mm"] == [float(d) for d in quench.JOMINY_DISTANCES_MM]
     assert jominy["nodes"] == 2499 and jominy["time_s"] == 1200.0
