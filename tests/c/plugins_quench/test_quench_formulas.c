@@ -4,6 +4,7 @@
  * Mn 0.75, Cr 1.05, Mo 0.22 wt%); each CHECK says where its number comes from. */
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "../check.h"
 #include "hardness.h"
@@ -149,7 +150,23 @@ static void mixtures(void) {
   q_capacity_free(&caps[1]);
 }
 
-int main(void) {
+/* `cct`: the transformation start lines of 25CrMo4 (grain size 8) for bench/quench_cct.py:
+ * isothermal start time tau0(T) S(x_start) of each Li et al. reaction, and the temperatures. */
+static void print_start_lines(void) {
+  QKinetics k;
+  q_kinetics_init(&k, &steel, 8.0, 0.011);
+  printf("# Ae3_K %.3f Ae1_K %.3f Bs_K %.3f Ms_K %.3f\n", k.ae3, k.ae1, k.bs, k.ms);
+  printf("T_K,ferrite_start_s,pearlite_start_s,bainite_start_s\n");
+  for (double T = k.ms; T < k.ae3; T += 2.0)
+    printf("%.2f,%.6g,%.6g,%.6g\n", T, q_tau_ferrite(&k, T) * k.theta_start,
+           q_tau_pearlite(&k, T) * k.theta_start, q_tau_bainite(&k, T) * k.theta_start);
+}
+
+int main(int argc, char **argv) {
+  if (argc > 1 && !strcmp(argv[1], "cct")) {
+    print_start_lines();
+    return 0;
+  }
   mixtures();
   transformation_temperatures();
   kinetics();

@@ -819,6 +819,38 @@ static void bench_shock(WearCtx *ctx, int order, const char *mass, int n, double
   fflush(stdout);
 }
 
+/* `cct`: cooling curves on the axis of the Jominy bar (the test's scene) at 1.5, 5, 9, 13, 20
+ * and 50 mm from the quenched end, as CSV (time and T in K), for bench/quench_cct.py. */
+static void print_cct_curves(WearCtx *ctx) {
+  WearMesh *m;
+  WearScene *s;
+  WearEffect *e;
+  if (wear_mesh_cylinder(ctx, 0.0125, 0.1, 3, 50, 1, &m) ||
+      quench_scene(ctx, &m, "bottom", "side,top", 1.0, &s, &e))
+    return;
+  wear_effect_set_real(e, "h_scale", 3.0);
+  wear_effect_set_real(e, "rtol", 1e-5);
+  wear_effect_set_real(e, "atol", 1e-2);
+  wear_effect_set_string(e, "probes", "0,0,0.0015;0,0,0.005;0,0,0.009;0,0,0.013;0,0,0.02;0,0,0.05");
+  int rc = wear_scene_setup(s);
+  for (int i = 0; i < 600 && !rc; i++)
+    rc = wear_scene_step(s);
+  int64_t nrows;
+  int ncols;
+  const double *d;
+  const char *cols;
+  if (rc || wear_scene_series(s, "quench.probes", &nrows, &ncols, &d, &cols)) {
+    fprintf(stderr, "cct: %s\n", wear_ctx_last_error(ctx));
+    wear_scene_destroy(&s);
+    return;
+  }
+  printf("%s\n", cols);
+  for (int64_t i = 0; i < nrows; i++)
+    for (int c = 0; c < ncols; c++)
+      printf("%.6g%s", d[i * ncols + c], c + 1 < ncols ? "," : "\n");
+  wear_scene_destroy(&s);
+}
+
 static void bench(WearCtx *ctx, const char *what) {
   static const int sizes[3][2][5] = {
       {{10, 20, 40, 80, 160}, {5, 10, 20, 40, 80}},
@@ -871,6 +903,8 @@ int main(int argc, char **argv) {
     test_robin(ctx);
   else if (!strcmp(mode, "energy"))
     test_energy(ctx);
+  else if (!strcmp(mode, "cct"))
+    print_cct_curves(ctx);
   else if (!strcmp(mode, "phases"))
     test_phases(ctx);
   else if (!strcmp(mode, "hard"))
