@@ -188,9 +188,9 @@ def jominy(steel="25CrMo4", distances_mm=JOMINY_DISTANCES_MM, *, nr=3, nz=50,
     sampled node has a hardness and, over the last chunk, neither its hardness changed by more
     than hv_settled HV nor its austenite by more than austenite_settled: the transformations
     are over there but for Koistinen-Marburger martensite still creeping on as the bar goes
-    from about 320 K to the bath (a fraction of an HV).  With the defaults this is at 1200 s,
-    the C test's quench time, so the curve is the C test's (the far, top end of the bar,
-    beyond the samples, is still warm).  A RuntimeError if that takes more than max_time_s.
+    from about 320 K to the bath (a fraction of an HV).  With the defaults this is at 1250 s,
+    50 s past the C test's quench time, so the curve is the C test's to within the slow end of
+    the bainite at the far samples (the far, top end of the bar, beyond them, is still warm).  A RuntimeError if that takes more than max_time_s.
 
     Returns a dict: distances_mm, hardness_HV, hardness_HRC (None where outside 238-697 HV),
     cooling_rate_700_K_per_s, martensite, bainite, ferrite, pearlite, austenite (fractions),

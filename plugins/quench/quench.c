@@ -4,11 +4,14 @@
  * Koistinen-Marburger martensite (metallurgy.c), released latent heat, and the Maynier hardness
  * mixed by seed 000's Eq. 1 (hardness.c).  docs/quench.md describes the model and its choices.
  *
- * One outer step advances `dt` seconds.  Metallurgy is coupled by operator splitting: after
- * each step the phases advance along the temperatures of the step (linear in time, sub-steps of
- * at most `phase_substep` kelvin), and the latent heat they release is the heat source of the
- * next step.  The energy balance of every step (enthalpy change + heat out - latent heat in)
- * goes to the series "<instance>.energy"; probe temperatures to "<instance>.probes". */
+ * One outer step advances `dt` seconds.  After the heat equation is integrated over a step,
+ * the phases advance along its temperatures (linear in time, sub-steps of at most
+ * `phase_substep` kelvin); the latent heat they release is the source of that same step, which
+ * is integrated again until the source settles (the remainder goes to the next step).  Per-phase
+ * thermal properties are mixed by the phase fractions.  After every step the temperatures are
+ * checked against [bath, start].  The energy balance of every step (enthalpy change + heat out
+ * - latent heat in) goes to the series "<instance>.energy"; probe temperatures to
+ * "<instance>.probes". */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
