@@ -14,6 +14,10 @@ the centre and surface temperatures from the published table at 10, 30 and 60 s)
           refinement at rtol 1e-8;
   time    the cylinder, P2 nr = 8: IDA at rtol 1e-3..1e-8 against fixed-step backward Euler
           (same discretisation, Jacobian and KLU) at dt 2..0.01 s;
+  shock   the slab at h = 1e5 W/(m^2 K) (Bi = 67) with the maximum-principle check off: the
+          largest excursion outside [bath, start] against the surface node spacing, the element
+          order and mass matrix, and the first output time (the rows docs/quench.md tabulates;
+          not plotted);
   chisel  a 200 x 40 x 15 mm 25CrMo4 blade quenched 300 s in water, full metallurgy (the wall
           time of a part with tens of thousands of nodes).
 Pass a study name as the second argument to run only that one."""
