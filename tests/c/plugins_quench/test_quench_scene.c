@@ -744,6 +744,7 @@ static void test_checkpoint(WearCtx *ctx) {
     wear_scene_destroy(&r);
   }
   remove(path);
+  remove("quench_checkpoint_test.xdmf"); /* the HDF5 writer's sidecar */
   wear_scene_destroy(&s);
 }
 
