@@ -125,10 +125,11 @@ int q_solver_create(QHeat *heat, const double *y0, double t0, double rtol, const
 void q_solver_destroy(QSolver **s);
 /* Integrate to tout (a stop time: never past it); y and yp get the solution there. */
 int q_solver_advance(QSolver *s, double tout, double *y, double *yp, char *err, int errlen);
-/* Restart from (t, y, yp) at order 1 with initial step h0 (0: IDA's choice) and a fresh KLU
- * factorisation: done at every output boundary, so a restored run repeats a straight one. */
+/* Restart from (t, y, yp) at order 1 with initial step h0 (0: IDA's choice); fresh_factor:
+ * KLU's ordering and pivots anew (at a checkpoint boundary, so a restored run repeats a
+ * straight one). */
 int q_solver_reinit(QSolver *s, double t, const double *y, const double *yp, double h0,
-                    char *err, int errlen);
+                    int fresh_factor, char *err, int errlen);
 /* The size of the last step taken (0 for backward Euler or before any step). */
 double q_solver_last_step(QSolver *s);
 /* Switch to fixed-step backward Euler with step dt (the cost comparison of the docs). */

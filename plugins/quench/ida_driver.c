@@ -161,7 +161,7 @@ int q_solver_create(QHeat *heat, const double *y0, double t0, double rtol, const
 }
 
 int q_solver_reinit(QSolver *s, double t, const double *y, const double *yp, double h0,
-                    char *err, int errlen) {
+                    int fresh_factor, char *err, int errlen) {
   const size_t n = (size_t)s->heat->fe->n;
   memcpy(N_VGetArrayPointer(s->y), y, n * sizeof *y);
   memcpy(N_VGetArrayPointer(s->yp), yp, n * sizeof *yp);
@@ -170,14 +170,14 @@ int q_solver_reinit(QSolver *s, double t, const double *y, const double *yp, dou
     s->t = t;
     return 0;
   }
-  /* Order 1 with the initial step h0 (> 0; 0: IDA's own choice), and KLU's ordering and
-   * pivots computed afresh at the first setup: the state after a restart is then a function
-   * of (t, y, y', h0) alone, so a run restored from a checkpoint repeats the straight run bit
-   * for bit. */
+  /* Order 1 with the initial step h0 (> 0; 0: IDA's own choice); with fresh_factor KLU's
+   * ordering and pivots are computed afresh at the first setup: the state after such a
+   * restart is a function of (t, y, y', h0) alone, so a run restored from a checkpoint repeats
+   * the straight run bit for bit. */
   int flag = IDAReInit(s->mem, t, s->y, s->yp);
   if (flag >= 0)
     flag = IDASetInitStep(s->mem, h0 > 0 ? h0 : 0.0);
-  if (flag >= 0)
+  if (flag >= 0 && fresh_factor) /* AMD and pivots anew: costly on 3D meshes, so only here */
     flag = SUNLinSol_KLUReInit(s->LS, s->A, (sunindextype)s->heat->fe->nnz, SUNKLU_REINIT_PARTIAL);
   if (flag < 0) {
     snprintf(err, (size_t)errlen, "IDAReInit at t = %g s failed (flag %d): %s", t, flag, s->msg);

@@ -133,7 +133,8 @@ typedef struct QuenchState {
   int *nsub;                           /* metallurgy sub-steps of the step (fixed by pass 0) */
   QPhaseState *ph_new;                 /* the phases of the pass being tried */
   double h_next;                       /* IDA's initial step at the next restart, s */
-  int restart_next;                    /* restart IDA at the next step (checkpoint, restore) */
+  int restart_next;                    /* restart IDA at the next step (re-basing, checkpoint) */
+  int fresh_factor;                    /* ... with KLU analysed anew (checkpoint, restore) */
   double latent_tol;                   /* K */
   int latent_passes, latent_warned;
   long passes;                         /* passes of all steps (cost of the latent coupling) */
@@ -844,7 +845,8 @@ static int quench_step(WearEffect *e, void *state, WearScene *scene, double *adv
         s->ydot[i] = s->yp0[i] + (i < nn ? s->q[i] - s->q0[i] : 0);
     }
     if (((pass || s->restart_next) &&
-         (rc = q_solver_reinit(s->solver, t0, s->y, s->ydot, s->h_next, err, sizeof err))) ||
+         (rc = q_solver_reinit(s->solver, t0, s->y, s->ydot, s->h_next,
+                               !pass && s->fresh_factor, err, sizeof err))) ||
         (rc = q_solver_advance(s->solver, t1, s->y, s->ydot, err, sizeof err)))
       return wear_effect_error(e, rc, "%s", err);
     q_heat_state(&s->heat, s->y); /* T and 1/C at t1; dT/dt = y'/C is IDA's */
@@ -884,7 +886,7 @@ static int quench_step(WearEffect *e, void *state, WearScene *scene, double *adv
       s->q[i] += omega * s->rres[i] / (dt * s->heat.ic[i]);
   }
   s->h_next = q_solver_last_step(s->solver);
-  s->restart_next = 0; /* commit_step may set it again */
+  s->restart_next = s->fresh_factor = 0; /* commit_step may set the first again */
   s->passes += pass + 1;
   {
     long ns, nf, nj, ne;
@@ -948,7 +950,7 @@ static int quench_checkpoint(WearEffect *e, void *state, WearBlob *out) {
     return wear_effect_error(e, WEAR_ERR_STATE, "checkpoint before a successful setup");
   const int64_t nn = s->nn;
   QCheckHeader h = {Q_CHECKPOINT_MAGIC, nn, s->fe.n, s->time, s->h_next};
-  s->restart_next = 1; /* the restored run restarts here: so does this one */
+  s->restart_next = s->fresh_factor = 1; /* the restored run restarts here: so does this one */
   int rc = wear_blob_append(out, &h, sizeof h);
 #define X(arr, cnt) if (!rc) rc = wear_blob_append(out, arr, (size_t)(cnt) * sizeof(double));
   CK_ARRAYS(X)
@@ -984,7 +986,7 @@ static int quench_restore(WearEffect *e, void *state, const void *data, size_t n
   memcpy(s->ph, p, (size_t)nn * sizeof *s->ph);
   s->time = h.time;
   s->h_next = h.h_next;
-  s->restart_next = 1; /* as the checkpointed run did at this boundary */
+  s->restart_next = s->fresh_factor = 1; /* as the checkpointed run did at this boundary */
   if (s->per_phase)
     for (int64_t i = 0; i < nn; i++)
       phase_fractions(&s->ph[i], s->frac + i * Q_NPHASE_ALL);
