@@ -23,6 +23,8 @@ typedef struct QTable {
 
 double q_table_eval(const QTable *tb, double T);
 double q_table_slope(const QTable *tb, double T);
+double q_table_max(const QTable *tb);
+double q_table_min(const QTable *tb);
 void q_table_free(QTable *tb);
 
 /* Volumetric heat capacity C(T) = rho(T) c_p(T) sampled on a uniform grid, and its enthalpy
@@ -38,6 +40,12 @@ void q_capacity_free(QCapacity *cap);
 double q_capacity_c(const QCapacity *cap, double T);
 double q_capacity_h(const QCapacity *cap, double T);
 double q_capacity_t(const QCapacity *cap, double H);
+
+/* Mixtures by volume fraction f[0..np-1] of capacities built on the same grid:
+ * C = sum f_p C_p(T), H = sum f_p H_p(T), and T from H (exact, as q_capacity_t). */
+double q_capmix_c(const QCapacity *caps, int np, const double *f, double T);
+double q_capmix_h(const QCapacity *caps, int np, const double *f, double T);
+double q_capmix_t(const QCapacity *caps, int np, const double *f, double H);
 
 /* Boundary flux density g(T) (W/m^2, positive into the part) and dg/dT. */
 typedef struct QBoundary {
@@ -64,6 +72,8 @@ typedef struct QFe {
   double *me;               /* ntets x npe x npe: consistent mass matrix */
   double *be;               /* nfaces x fpe x fpe: boundary mass matrix */
   double *bsum;             /* column sums of B (the area each node carries), m^2 */
+  double spacing;           /* largest node spacing normal to a cooled face (element height
+                             * over the face / element order), m; 0 without cooled faces */
   /* CSR pattern of the (nnodes + 1) x (nnodes + 1) Jacobian: the node graph plus the last row
    * (the boundary heat Q) over the boundary nodes. */
   int64_t n, nnz;
@@ -87,6 +97,13 @@ typedef struct QHeat {
   const QTable *k;          /* conductivity W/(m K) */
   const QBoundary *bc;
   const double *q;          /* latent source W/m^3 per node (or NULL) */
+  /* Per-phase properties (frac NULL: cap and k above for every node).  frac holds nphase
+   * volume fractions per node; C and k are their linear mixtures of caps[p] and ks[p], k per
+   * element at the mean corner temperature and fractions. */
+  int nphase;
+  const double *frac;
+  const QCapacity *caps;
+  const QTable *ks;
   double *T, *kel, *g, *dg, *ic; /* work: nodal T, element k, g, dg/dT, 1/C */
 } QHeat;
 
@@ -108,9 +125,13 @@ int q_solver_create(QHeat *heat, const double *y0, double t0, double rtol, const
 void q_solver_destroy(QSolver **s);
 /* Integrate to tout (a stop time: never past it); y and yp get the solution there. */
 int q_solver_advance(QSolver *s, double tout, double *y, double *yp, char *err, int errlen);
-/* Restart from (t, y, yp): after the right-hand side changed discontinuously or a restore. */
-int q_solver_reinit(QSolver *s, double t, const double *y, const double *yp, char *err,
-                    int errlen);
+/* Restart from (t, y, yp) at order 1 with initial step h0 (0: IDA's choice); fresh_factor:
+ * KLU's ordering and pivots anew (at a checkpoint boundary, so a restored run repeats a
+ * straight one). */
+int q_solver_reinit(QSolver *s, double t, const double *y, const double *yp, double h0,
+                    int fresh_factor, char *err, int errlen);
+/* The size of the last step taken (0 for backward Euler or before any step). */
+double q_solver_last_step(QSolver *s);
 /* Switch to fixed-step backward Euler with step dt (the cost comparison of the docs). */
 int q_solver_set_euler(QSolver *s, double dt, char *err, int errlen);
 /* The solver's current y and yp (after create: the consistent initial values). */

@@ -4,11 +4,14 @@
  * Koistinen-Marburger martensite (metallurgy.c), released latent heat, and the Maynier hardness
  * mixed by seed 000's Eq. 1 (hardness.c).  docs/quench.md describes the model and its choices.
  *
- * One outer step advances `dt` seconds.  Metallurgy is coupled by operator splitting: after
- * each step the phases advance along the temperatures of the step (linear in time, sub-steps of
- * at most `phase_substep` kelvin), and the latent heat they release is the heat source of the
- * next step.  The energy balance of every step (enthalpy change + heat out - latent heat in)
- * goes to the series "<instance>.energy"; probe temperatures to "<instance>.probes". */
+ * One outer step advances `dt` seconds.  After the heat equation is integrated over a step,
+ * the phases advance along its temperatures (linear in time, sub-steps of at most
+ * `phase_substep` kelvin); the latent heat they release is the source of that same step, which
+ * is integrated again until the source settles (the remainder goes to the next step).  Per-phase
+ * thermal properties are mixed by the phase fractions.  After every step the temperatures are
+ * checked against [bath, start].  The energy balance of every step (enthalpy change + heat out
+ * - latent heat in) goes to the series "<instance>.energy"; probe temperatures to
+ * "<instance>.probes". */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -22,7 +25,15 @@
 
 #define Q_KELVIN 273.15
 #define Q_MAX_PROBES 64
-#define Q_CHECKPOINT_MAGIC 0x51554e4348763031ULL /* "QUNCHv01" */
+#define Q_NPHASE_ALL 5 /* austenite + the four products */
+static const char *const phase_name[Q_NPHASE_ALL] = {"austenite", "ferrite", "pearlite",
+                                                     "bainite", "martensite"};
+/* Fourier number alpha dt / dx^2 of the first output step over the cooled surface's node
+ * spacing above which the consistent 10-node slab stayed within 0.01 K of [bath, start] at
+ * h = 1e5 W/(m^2 K), Bi = 67 (bench/quench_accuracy.py, study "shock": 0.98 -> 0.008 K,
+ * 0.62 -> 2.8 K, 0.25 -> 8.3 K). */
+#define Q_SHOCK_FO 1.0
+#define Q_CHECKPOINT_MAGIC 0x51554e4348763032ULL /* "QUNCHv02" */
 
 static const WearParamSpec params[] = {
   {"steel", WEAR_PARAM_STRING, "", 0, "25CrMo4", 0, 0, 0, 0, NULL,
@@ -60,8 +71,18 @@ static const WearParamSpec params[] = {
   {"mass", WEAR_PARAM_STRING, "", 0, "auto", 0, 0, 0, 0, "auto|lumped|consistent",
    "capacity matrix: lumped (monotone under thermal shock), consistent (third order for P2); "
    "auto: lumped for 4-node, consistent for 10-node tets"},
+  {"bounds", WEAR_PARAM_STRING, "", 0, "stop", 0, 0, 0, 0, "stop|warn|off",
+   "maximum-principle check after every step: a temperature below the bath or above the start "
+   "by more than bound_tolerance stops the run (stop), is logged once (warn) or is ignored (off)"},
+  {"bound_tolerance", WEAR_PARAM_REAL, "K", 1, NULL, 0, 1e3, 1, 0, NULL,
+   "how far a temperature may leave [bath_temperature, start_temperature] before `bounds` acts"},
   {"latent_heat", WEAR_PARAM_BOOL, "", 1, NULL, 0, 1, 0, 0, NULL,
    "release the latent heat of the transformations into the heat equation"},
+  {"latent_tolerance", WEAR_PARAM_REAL, "K", 0.1, NULL, 0, 100, 1, 0, NULL,
+   "the latent heat enters the step it is released in: the step is integrated again until "
+   "the corrected source changes no temperature by more than this"},
+  {"latent_passes", WEAR_PARAM_INT, "1", 6, NULL, 1, 1000, 0, 0, NULL,
+   "most integrations of one step while its latent heat settles (then the run stops)"},
   {"metallurgy", WEAR_PARAM_BOOL, "", 1, NULL, 0, 1, 0, 0, NULL,
    "compute phases and hardness (off: temperature only, any material)"},
   {"grain_size", WEAR_PARAM_REAL, "1", 8, NULL, -3, 20, 0, 0, NULL,
@@ -91,6 +112,12 @@ typedef struct QuenchState {
   QFe fe;
   QTable k, rho, cp;
   QCapacity cap;
+  /* per-phase properties (austenite, ferrite, pearlite, bainite, martensite): used when the
+   * steel names any thermal.<phase>.* key; the others take the common tables */
+  int per_phase;
+  QTable kp[Q_NPHASE_ALL], rhop[Q_NPHASE_ALL], cpp[Q_NPHASE_ALL];
+  QCapacity capp[Q_NPHASE_ALL];
+  double *frac; /* nn x Q_NPHASE_ALL volume fractions in that order */
   QBoundary bc;
   QHeat heat;
   QSolver *solver;
@@ -101,7 +128,18 @@ typedef struct QuenchState {
   double time, dt, substep, t_start;
   WearScene *scene; /* for restore, which rewrites the fields */
   double *y, *ydot, *work, *tprev, *rprev, *q, *vr, *t800, *t500;
-  int q_dirty;
+  double *y0, *yp0, *q0, *qnew, *rres; /* the step's start, source guess, passes' residual */
+  double *deferred;                    /* latent heat released, not yet received, J/m^3 */
+  int *nsub;                           /* metallurgy sub-steps of the step (fixed by pass 0) */
+  QPhaseState *ph_new;                 /* the phases of the pass being tried */
+  double h_next;                       /* IDA's initial step at the next restart, s */
+  int restart_next;                    /* restart IDA at the next step (re-basing, checkpoint) */
+  int fresh_factor;                    /* ... with KLU analysed anew (checkpoint, restore) */
+  double latent_tol;                   /* K */
+  int latent_passes, latent_warned;
+  long passes;                         /* passes of all steps (cost of the latent coupling) */
+  int bounds, bound_warned; /* 0 off, 1 warn, 2 stop; a warning was logged */
+  double bound_tol;         /* K */
   QPhaseState *ph;
   int nprobes;
   int64_t probe_node[Q_MAX_PROBES];
@@ -116,6 +154,13 @@ static void state_clear(QuenchState *s) {
   q_table_free(&s->k);
   q_table_free(&s->rho);
   q_table_free(&s->cp);
+  for (int p = 0; p < Q_NPHASE_ALL; p++) {
+    q_table_free(&s->kp[p]);
+    q_table_free(&s->rhop[p]);
+    q_table_free(&s->cpp[p]);
+    q_capacity_free(&s->capp[p]);
+  }
+  free(s->frac);
   q_table_free(&s->bc.h);
   q_capacity_free(&s->cap);
   free(s->kin);
@@ -129,6 +174,14 @@ static void state_clear(QuenchState *s) {
   free(s->t800);
   free(s->t500);
   free(s->ph);
+  free(s->y0);
+  free(s->yp0);
+  free(s->q0);
+  free(s->qnew);
+  free(s->rres);
+  free(s->ph_new);
+  free(s->deferred);
+  free(s->nsub);
   memset(s, 0, sizeof *s);
 }
 
@@ -258,6 +311,61 @@ static double material_real_or(const WearMaterial *m, const char *key, double de
   if (has_key(m, key) && wear_material_real(m, key, &v) == WEAR_OK)
     return v;
   return def;
+}
+
+static int has_table(const WearMaterial *m, const char *key) {
+  char kt[160];
+  snprintf(kt, sizeof kt, "%s.temperature", key);
+  return has_key(m, key) || has_key(m, kt);
+}
+
+static int copy_table(WearEffect *e, const QTable *from, QTable *to) {
+  to->n = from->n;
+  to->t = malloc((size_t)from->n * sizeof *to->t);
+  to->v = malloc((size_t)from->n * sizeof *to->v);
+  if (!to->t || !to->v)
+    return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory for a property table");
+  memcpy(to->t, from->t, (size_t)from->n * sizeof *to->t);
+  memcpy(to->v, from->v, (size_t)from->n * sizeof *to->v);
+  return WEAR_OK;
+}
+
+/* thermal.<phase>.conductivity | specific_heat | density, each a constant or a table; a
+ * phase without its own key takes the steel's common table. */
+static int read_phase_tables(WearEffect *e, const WearMaterial *m, QuenchState *s) {
+  static const char *const what[3] = {"conductivity", "specific_heat", "density"};
+  static const char *const unit[3] = {"W/(m K)", "J/(kg K)", "kg/m^3"};
+  static const double lo[3] = {1e-3, 1, 1}, hi[3] = {1e4, 1e5, 1e5};
+  const QTable *common[3] = {&s->k, &s->cp, &s->rho};
+  s->per_phase = 0;
+  for (int p = 0; p < Q_NPHASE_ALL; p++)
+    for (int w = 0; w < 3; w++) {
+      char key[128];
+      snprintf(key, sizeof key, "thermal.%s.%s", phase_name[p], what[w]);
+      s->per_phase |= has_table(m, key);
+    }
+  if (!s->per_phase)
+    return WEAR_OK;
+  for (int p = 0; p < Q_NPHASE_ALL; p++) {
+    QTable *dst[3] = {&s->kp[p], &s->cpp[p], &s->rhop[p]};
+    for (int w = 0; w < 3; w++) {
+      char key[128];
+      snprintf(key, sizeof key, "thermal.%s.%s", phase_name[p], what[w]);
+      int rc = has_table(m, key) ? read_table(e, m, key, unit[w], lo[w], hi[w], dst[w])
+                                 : copy_table(e, common[w], dst[w]);
+      if (rc)
+        return rc;
+    }
+    if (q_capacity_build(&s->capp[p], &s->rhop[p], &s->cpp[p]))
+      return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory for the heat-capacity table");
+  }
+  return WEAR_OK;
+}
+
+static void phase_fractions(const QPhaseState *p, double f[Q_NPHASE_ALL]) {
+  f[0] = q_phase_austenite(p);
+  for (int k = 0; k < Q_NPHASE; k++)
+    f[1 + k] = p->x[k];
 }
 
 /* ---- regions -------------------------------------------------------------------------------- */
@@ -404,6 +512,8 @@ static int quench_setup(WearEffect *e, void *state, WearScene *scene) {
     return rc;
   if (q_capacity_build(&s->cap, &s->rho, &s->cp))
     return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory for the heat-capacity table");
+  if ((rc = read_phase_tables(e, steel, s)))
+    return rc;
   /* boundary */
   s->bc.h_scale = wear_effect_real(e, "h_scale");
   s->bc.emissivity = wear_effect_real(e, "emissivity");
@@ -505,15 +615,37 @@ static int quench_setup(WearEffect *e, void *state, WearScene *scene) {
   s->t800 = malloc(nn * sizeof *s->t800);
   s->t500 = malloc(nn * sizeof *s->t500);
   s->ph = calloc(nn, sizeof *s->ph); /* calloc: the padding goes into checkpoints */
+  s->y0 = malloc(n * sizeof *s->y0);
+  s->yp0 = malloc(n * sizeof *s->yp0);
+  s->q0 = calloc(nn, sizeof *s->q0);
+  s->qnew = calloc(nn, sizeof *s->qnew);
+  s->rres = calloc(nn, sizeof *s->rres);
+  s->ph_new = calloc(nn, sizeof *s->ph_new);
+  s->deferred = calloc(nn, sizeof *s->deferred);
+  s->nsub = calloc(nn, sizeof *s->nsub);
   double *atol = malloc(n * sizeof *atol);
   if (!s->y || !s->ydot || !s->work || !s->tprev || !s->rprev || !s->q || !s->vr || !s->t800 || !s->t500 ||
-      !s->ph || !atol) {
+      !s->ph || !s->y0 || !s->yp0 || !s->q0 || !s->qnew || !s->rres || !s->ph_new || !s->deferred || !s->nsub || !atol) {
     free(atol);
     return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory for %lld nodes", (long long)nn);
   }
   s->heat.q = s->latent ? s->q : NULL;
-  const double h0 = q_capacity_h(&s->cap, s->t_start);
-  const double atol_e = wear_effect_real(e, "atol") * q_capacity_c(&s->cap, s->t_start);
+  if (s->per_phase) { /* every node starts as austenite */
+    s->frac = calloc(nn * Q_NPHASE_ALL, sizeof *s->frac);
+    if (!s->frac) {
+      free(atol);
+      return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory for %lld nodes", (long long)nn);
+    }
+    for (size_t i = 0; i < nn; i++)
+      s->frac[i * Q_NPHASE_ALL] = 1.0;
+    s->heat.nphase = Q_NPHASE_ALL;
+    s->heat.frac = s->frac;
+    s->heat.caps = s->capp;
+    s->heat.ks = s->kp;
+  }
+  const QCapacity *cap0 = s->per_phase ? &s->capp[0] : &s->cap;
+  const double h0 = q_capacity_h(cap0, s->t_start);
+  const double atol_e = wear_effect_real(e, "atol") * q_capacity_c(cap0, s->t_start);
   for (size_t i = 0; i < nn; i++) {
     s->y[i] = h0;
     atol[i] = atol_e;
@@ -536,6 +668,12 @@ static int quench_setup(WearEffect *e, void *state, WearScene *scene) {
   q_heat_state(&s->heat, s->y);
   for (size_t i = 0; i < nn; i++)
     s->rprev[i] = s->ydot[i] * s->heat.ic[i];
+  s->latent_tol = wear_effect_real(e, "latent_tolerance");
+  s->latent_passes = (int)wear_effect_int(e, "latent_passes");
+  s->h_next = 0;
+  const char *bounds = wear_effect_string(e, "bounds");
+  s->bounds = !strcmp(bounds, "off") ? 0 : !strcmp(bounds, "warn") ? 1 : 2;
+  s->bound_tol = wear_effect_real(e, "bound_tolerance");
   s->dt = wear_effect_real(e, "dt");
   s->substep = wear_effect_real(e, "phase_substep");
   if ((rc = parse_probes(e, s, wear_mesh_nodes(mesh))))
@@ -554,14 +692,41 @@ static int quench_setup(WearEffect *e, void *state, WearScene *scene) {
 /* ---- step -------------------------------------------------------------------------------------- */
 static double crossing(double a, double b, double level) { return (a - level) / (a - b); }
 
-static void metallurgy_step(QuenchState *s, double t0, double dt) {
+/* The phases over the step just integrated (from tprev to the temperatures now in heat.T), on
+ * copies (ph_new): the step may be integrated again with a corrected latent source.  qnew gets
+ * the latent heat they release, rho L dX/dt (W/m^3), spread evenly over the step. */
+static void phases_trial(QuenchState *s, double dt, int pass) {
   const double L = s->latent_heat;
-  int any = 0;
+  for (int64_t i = 0; i < s->nn; i++) {
+    const double Ta = s->tprev[i], Tb = s->heat.T[i];
+    QPhaseState *p = &s->ph_new[i];
+    *p = s->ph[i];
+    s->qnew[i] = 0;
+    if (!s->metallurgy)
+      continue;
+    double x0 = q_phase_transformed(p);
+    if (!pass) { /* later passes keep the count, so the phases move smoothly with T */
+      int m = (int)ceil(fabs(Tb - Ta) / s->substep);
+      s->nsub[i] = m < 1 ? 1 : m > 10000 ? 10000 : m;
+    }
+    const int nsub = s->nsub[i];
+    for (int k = 0; k < nsub; k++)
+      q_phase_advance(s->kin, p, Ta + (Tb - Ta) * (k + 0.5) / nsub, dt / nsub);
+    if (s->latent)
+      s->qnew[i] = q_table_eval(&s->rho, Tb) * L * (q_phase_transformed(p) - x0) / dt;
+  }
+}
+
+/* Accept the step: the trial phases, the cooling rate at 700 degC (K/h) and t8/5.  With
+ * per-phase properties the nodal enthalpy is re-based on the new phase mixture at the same
+ * temperature, e = sum f_p H_p(T): so C(T, f) dT/dt = div(k grad T) + latent source holds
+ * across the change, T and dT/dt stay continuous; the shift is no heat flow (it goes to its
+ * own column of the energy series) and IDA restarts at the next step.  Returns the shift, J. */
+static double commit_step(QuenchState *s, double t0, double dt) {
+  static const double T700 = 700 + Q_KELVIN, T800 = 800 + Q_KELVIN, T500 = 500 + Q_KELVIN;
   for (int64_t i = 0; i < s->nn; i++) {
     const double Ta = s->tprev[i], Tb = s->heat.T[i];
     double ra = s->rprev[i], rb = s->ydot[i] * s->heat.ic[i];
-    /* cooling rate at 700 degC (K/h), t8/5 */
-    static const double T700 = 700 + Q_KELVIN, T800 = 800 + Q_KELVIN, T500 = 500 + Q_KELVIN;
     if (Ta >= T700 && Tb < T700 && isnan(s->vr[i])) {
       double u = crossing(Ta, Tb, T700);
       s->vr[i] = -(ra + u * (rb - ra)) * 3600.0;
@@ -572,22 +737,73 @@ static void metallurgy_step(QuenchState *s, double t0, double dt) {
       s->t500[i] = t0 + crossing(Ta, Tb, T500) * dt;
     s->rprev[i] = rb;
     s->tprev[i] = Tb;
-    if (!s->metallurgy)
-      continue;
-    double x0 = q_phase_transformed(&s->ph[i]);
-    int nsub = (int)ceil(fabs(Tb - Ta) / s->substep);
-    nsub = nsub < 1 ? 1 : nsub > 10000 ? 10000 : nsub;
-    for (int k = 0; k < nsub; k++) {
-      double T = Ta + (Tb - Ta) * (k + 0.5) / nsub;
-      q_phase_advance(s->kin, &s->ph[i], T, dt / nsub);
-    }
-    double dx = q_phase_transformed(&s->ph[i]) - x0;
-    double q = s->latent ? q_table_eval(&s->rho, Tb) * L * dx / dt : 0;
-    any |= q != 0 || s->q[i] != 0;
-    s->ydot[i] += q - s->q[i]; /* M (y' - q) = r(y): y' moves with the source */
-    s->q[i] = q;
   }
-  s->q_dirty = any;
+  memcpy(s->ph, s->ph_new, (size_t)s->nn * sizeof *s->ph);
+  double shift = 0;
+  if (!s->per_phase)
+    return 0;
+  for (int64_t i = 0; i < s->nn; i++) {
+    double f[Q_NPHASE_ALL], *old = s->frac + i * Q_NPHASE_ALL;
+    phase_fractions(&s->ph[i], f);
+    if (!memcmp(f, old, sizeof f))
+      continue;
+    const double T = s->heat.T[i];
+    const double c_old = q_capmix_c(s->capp, Q_NPHASE_ALL, old, T);
+    memcpy(old, f, sizeof f);
+    const double y_new = q_capmix_h(s->capp, Q_NPHASE_ALL, f, T);
+    shift += s->fe.w[i] * (y_new - s->y[i]);
+    s->y[i] = y_new;
+    s->ydot[i] *= q_capmix_c(s->capp, Q_NPHASE_ALL, f, T) / c_old;
+    s->restart_next = 1;
+  }
+  return shift;
+}
+
+/* The exact solution keeps every temperature in [bath, start] (maximum principle; latent heat
+ * cannot lift steel above Ae3 < start).  A discretisation that leaves the interval by more
+ * than bound_tolerance is wrong there, typically 10-node elements at a shocked surface (their
+ * stiffness has positive off-diagonal entries, so no mass matrix makes them monotone).  The
+ * message gives the excursion, the node, the surface cell's Biot number and the remedy. */
+static int check_bounds(WearEffect *e, QuenchState *s, double t) {
+  double worst = 0;
+  int64_t at = -1;
+  for (int64_t i = 0; i < s->nn; i++) {
+    double x = fmax(s->bc.t_bath - s->heat.T[i], s->heat.T[i] - s->t_start);
+    if (x > worst) {
+      worst = x;
+      at = i;
+    }
+  }
+  if (!(worst > s->bound_tol) || (s->bounds == 1 && s->bound_warned))
+    return WEAR_OK;
+  const double T = s->heat.T[at];
+  const double hmax = q_table_max(&s->bc.h) * s->bc.h_scale, kmin = q_table_min(&s->k);
+  double cmax = 0;
+  for (int i = 0; i < s->cap.n; i++)
+    cmax = fmax(cmax, s->cap.c[i]);
+  const double dx = s->fe.spacing, alpha = kmin / cmax;
+  char msg[1024];
+  snprintf(msg, sizeof msg,
+           "at t = %g s node %lld has T = %.3f K, %.3f K %s %s = %.2f K (bound_tolerance %g K): "
+           "the discrete solution breaks the maximum principle.  Cooled-surface node spacing "
+           "%.3g mm, h dx / k = %.3g (h = %g W/(m^2 K), k = %g W/(m K)), alpha dt / dx^2 = %.3g "
+           "for dt = %g s; %d-node tets%s.  Remedies: 4-node tets with mass = lumped, or a node "
+           "spacing at the cooled surface below %.3g mm (alpha dt / dx^2 >= %g), or a longer dt, "
+           "or bounds = warn|off to accept it",
+           t, (long long)at, T, worst, T < s->bc.t_bath ? "below" : "above",
+           T < s->bc.t_bath ? "bath_temperature" : "start_temperature",
+           T < s->bc.t_bath ? s->bc.t_bath : s->t_start, s->bound_tol, dx * 1e3, hmax * dx / kmin,
+           hmax, kmin, alpha * s->dt / (dx * dx), s->dt, s->fe.npe,
+           s->fe.npe == 10 ? " are not monotone under a thermal shock with any mass matrix"
+                           : (s->fe.consistent ? " are monotone only with mass = lumped"
+                                               : " with lumped mass are monotone on non-obtuse "
+                                                 "meshes only"),
+           sqrt(alpha * s->dt / Q_SHOCK_FO) * 1e3, Q_SHOCK_FO);
+  if (s->bounds == 2)
+    return wear_effect_error(e, WEAR_ERR_SOLVER, "%s", msg);
+  wear_effect_log(e, WEAR_LOG_WARNING, "%s (logged once)", msg);
+  s->bound_warned = 1;
+  return WEAR_OK;
 }
 
 static int quench_step(WearEffect *e, void *state, WearScene *scene, double *advance) {
@@ -602,42 +818,106 @@ static int quench_step(WearEffect *e, void *state, WearScene *scene, double *adv
   char err[768];
   int rc;
   const double t0 = s->time, dt = s->dt, t1 = t0 + dt;
-  const int64_t nn = s->nn;
-  if (s->q_dirty && (rc = q_solver_reinit(s->solver, t0, s->y, s->ydot, err, sizeof err)))
-    return wear_effect_error(e, rc, "%s", err);
-  double e0 = 0, ql = 0;
-  for (int64_t i = 0; i < nn; i++) {
-    e0 += s->fe.w[i] * s->y[i];
-    ql += s->fe.w[i] * s->q[i] * dt;
+  const int64_t nn = s->nn, n = s->fe.n;
+  /* The latent heat the phases release in this step enters this step: integrate with a guess
+   * of the source (the last step's), run the phases along the result, and integrate again
+   * from t0 (IDA restarted) with the corrected source until the source changes T by less than
+   * latent_tolerance (fixed point, relaxed by Aitken's delta^2: the feedback of latent heat on
+   * the reaction rates is negative and can exceed 1).  What is left over (at most the
+   * tolerance, or what latent_passes left) is deferred to the next step's source, so over the
+   * run the heat equation receives exactly the heat the phases released.  Pass 0 keeps the
+   * source of the step before, so IDA goes on with its history, except after a checkpoint
+   * or a restore, where both the straight and the restored run restart it with the same
+   * (t, y, y', h0) and a fresh KLU factorisation: a restored run repeats it bit for bit. */
+  memcpy(s->y0, s->y, (size_t)n * sizeof *s->y);
+  memcpy(s->yp0, s->ydot, (size_t)n * sizeof *s->ydot);
+  memcpy(s->q0, s->q, (size_t)nn * sizeof *s->q);
+  double e0 = 0;
+  for (int64_t i = 0; i < nn; i++)
+    e0 += s->fe.w[i] * s->y0[i];
+  const double qb0 = s->y0[nn];
+  double omega = 1.0, mismatch = 0; /* plain iteration first, then Aitken */
+  int pass;
+  for (pass = 0;; pass++) {
+    if (pass) {
+      memcpy(s->y, s->y0, (size_t)n * sizeof *s->y);
+      for (int64_t i = 0; i < n; i++) /* M (y' - q) = r(y): y' moves with the source */
+        s->ydot[i] = s->yp0[i] + (i < nn ? s->q[i] - s->q0[i] : 0);
+    }
+    if (((pass || s->restart_next) &&
+         (rc = q_solver_reinit(s->solver, t0, s->y, s->ydot, s->h_next,
+                               !pass && s->fresh_factor, err, sizeof err))) ||
+        (rc = q_solver_advance(s->solver, t1, s->y, s->ydot, err, sizeof err)))
+      return wear_effect_error(e, rc, "%s", err);
+    q_heat_state(&s->heat, s->y); /* T and 1/C at t1; dT/dt = y'/C is IDA's */
+    phases_trial(s, dt, pass);
+    if (!s->latent)
+      break;
+    /* the residual of the fixed point, in kelvin over the step: (qnew - q) dt / C */
+    mismatch = 0;
+    double rr = 0, rd = 0;
+    for (int64_t i = 0; i < nn; i++) {
+      /* the target source: this step's release plus what the last step left over (which
+       * may be negative: heat over-delivered is taken back, at most latent_tolerance) */
+      double r = (s->qnew[i] + s->deferred[i] / dt - s->q[i]) * dt * s->heat.ic[i];
+      mismatch = fmax(mismatch, fabs(r));
+      if (pass) { /* Aitken: omega = -omega (r_old . (r - r_old)) / |r - r_old|^2 */
+        double d = r - s->rres[i];
+        rr += s->rres[i] * d;
+        rd += d * d;
+      }
+      s->rres[i] = r;
+    }
+    if (mismatch <= s->latent_tol)
+      break;
+    if (pass + 1 >= s->latent_passes) {
+      if (!s->latent_warned)
+        wear_effect_log(e, WEAR_LOG_WARNING,
+                        "the latent heat of the step to t = %g s did not settle in %d passes: "
+                        "%.3g K of it (latent_tolerance %g K) is deferred to the next step "
+                        "(logged once; a smaller dt or more latent_passes settle it)",
+                        t1, s->latent_passes, mismatch, s->latent_tol);
+      s->latent_warned = 1;
+      break;
+    }
+    if (pass && rd > 0)
+      omega = fmin(fmax(-omega * rr / rd, 0.05), 1.0);
+    for (int64_t i = 0; i < nn; i++)
+      s->q[i] += omega * s->rres[i] / (dt * s->heat.ic[i]);
   }
-  const double q0 = s->y[nn];
-  if (!s->latent)
-    ql = 0;
-  if ((rc = q_solver_advance(s->solver, t1, s->y, s->ydot, err, sizeof err)))
-    return wear_effect_error(e, rc, "%s", err);
+  s->h_next = q_solver_last_step(s->solver);
+  s->restart_next = s->fresh_factor = 0; /* commit_step may set the first again */
+  s->passes += pass + 1;
   {
     long ns, nf, nj, ne;
     q_solver_stats(s->solver, &ns, &nf, &nj, &ne);
     wear_effect_log(e, WEAR_LOG_DEBUG,
-                    "t = %g s: IDA totals %ld steps, %ld residuals, %ld matrix factorisations, %ld error-test "
-                    "failures",
-                    t1, ns, nf, nj, ne);
+                    "t = %g s: %d pass(es), latent mismatch %.2e K; IDA since the last restart "
+                    "%ld steps, %ld residuals, %ld factorisations, %ld error-test failures",
+                    t1, pass + 1, mismatch, ns, nf, nj, ne);
   }
-  double e1 = 0;
+  double e1 = 0, ql = 0, qp = 0, qd = 0;
   for (int64_t i = 0; i < nn; i++) {
     e1 += s->fe.w[i] * s->y[i];
+    ql += s->fe.w[i] * s->q[i] * dt;
+    qp += s->fe.w[i] * s->qnew[i] * dt;
+    if (s->latent)
+      s->deferred[i] += (s->qnew[i] - s->q[i]) * dt;
+    qd += s->fe.w[i] * s->deferred[i];
   }
-  /* temperatures and 1/C at t1; the rate dT/dt = y'/C is IDA's */
-  q_heat_state(&s->heat, s->y);
-  const double qb = s->y[nn] - q0, de = e1 - e0;
+  const double qb = s->y[nn] - qb0, de = e1 - e0;
   double scale = fmax(fmax(fabs(de), fabs(qb)), fmax(fabs(ql), 1e-300));
-  double row[5] = {t1, de, qb, ql, (de + qb - ql) / scale};
-  metallurgy_step(s, t0, dt);
+  double row[8] = {t1, de, qb, ql, (de + qb - ql) / scale, qp, qd, 0};
+  if (s->bounds && (rc = check_bounds(e, s, t1)))
+    return rc;
+  row[7] = commit_step(s, t0, dt);
   s->time = t1;
   if ((rc = wear_scene_series_append(scene, s->energy_series,
                                      "time[s],enthalpy_change[J],boundary_heat_out[J],"
-                                     "latent_heat_in[J],relative_residual[1]",
-                                     5, row)))
+                                     "latent_heat_in[J],relative_residual[1],"
+                                     "latent_heat_released[J],latent_heat_deferred[J],"
+                                     "phase_enthalpy_shift[J]",
+                                     8, row)))
     return rc;
   if (s->nprobes) {
     double prow[Q_MAX_PROBES + 1];
@@ -657,19 +937,20 @@ typedef struct QCheckHeader {
   uint64_t magic;
   int64_t nn, n;
   double time;
-  int64_t q_dirty;
+  double h_next;
 } QCheckHeader;
 
 #define CK_ARRAYS(X)                                                                     \
   X(s->y, s->fe.n) X(s->ydot, s->fe.n) X(s->tprev, nn) X(s->rprev, nn) X(s->q, nn) X(s->vr, nn) X(s->t800, nn) \
-  X(s->t500, nn)
+  X(s->t500, nn) X(s->deferred, nn)
 
 static int quench_checkpoint(WearEffect *e, void *state, WearBlob *out) {
   QuenchState *s = state;
   if (!s->built)
     return wear_effect_error(e, WEAR_ERR_STATE, "checkpoint before a successful setup");
   const int64_t nn = s->nn;
-  QCheckHeader h = {Q_CHECKPOINT_MAGIC, nn, s->fe.n, s->time, s->q_dirty};
+  QCheckHeader h = {Q_CHECKPOINT_MAGIC, nn, s->fe.n, s->time, s->h_next};
+  s->restart_next = s->fresh_factor = 1; /* the restored run restarts here: so does this one */
   int rc = wear_blob_append(out, &h, sizeof h);
 #define X(arr, cnt) if (!rc) rc = wear_blob_append(out, arr, (size_t)(cnt) * sizeof(double));
   CK_ARRAYS(X)
@@ -684,7 +965,7 @@ static int quench_restore(WearEffect *e, void *state, const void *data, size_t n
   if (!s->built)
     return wear_effect_error(e, WEAR_ERR_STATE, "restore before a successful setup");
   const int64_t nn = s->nn;
-  size_t want = sizeof(QCheckHeader) + (size_t)(2 * s->fe.n + 6 * nn) * sizeof(double) +
+  size_t want = sizeof(QCheckHeader) + (size_t)(2 * s->fe.n + 7 * nn) * sizeof(double) +
                 (size_t)nn * sizeof *s->ph;
   QCheckHeader h;
   if (n != want)
@@ -704,13 +985,12 @@ static int quench_restore(WearEffect *e, void *state, const void *data, size_t n
 #undef X
   memcpy(s->ph, p, (size_t)nn * sizeof *s->ph);
   s->time = h.time;
-  s->q_dirty = 0;
-  char err[512];
-  int rc = q_solver_reinit(s->solver, s->time, s->y, s->ydot, err, sizeof err);
-  if (rc)
-    return wear_effect_error(e, rc, "%s", err);
-  for (int64_t i = 0; i < nn; i++)
-    s->heat.T[i] = q_capacity_t(&s->cap, s->y[i]);
+  s->h_next = h.h_next;
+  s->restart_next = s->fresh_factor = 1; /* as the checkpointed run did at this boundary */
+  if (s->per_phase)
+    for (int64_t i = 0; i < nn; i++)
+      phase_fractions(&s->ph[i], s->frac + i * Q_NPHASE_ALL);
+  q_heat_state(&s->heat, s->y);
   return write_fields(e, s->scene, s);
 }
 

@@ -2,7 +2,8 @@
  *   robin   analytic Robin cooling of slab, cylinder and sphere (PHYSICS.md table), P1 and P2
  *           under refinement: error < 0.5 K on the finest meshes, observed orders printed;
  *   energy  25CrMo4 in water with latent heat: per-step energy balance to 1e-6, phase sums;
- *   hard    h = 1e5 W/(m^2 K) (Bi = 67) and a step in h: no temperature outside [bath, start];
+ *   hard    h = 1e5 W/(m^2 K) (Bi = 67) and a step in h: no temperature outside [bath, start]
+ *           (P1 lumped keeps it; P2 on a coarse surface stops with the spacing it needs);
  *   params  bad inputs refused with key, value, range and unit;
  *   jominy  the 25CrMo4 end-quench curve: hardness falls from the quenched end.
  * `bench [rtol]` prints the error-versus-cost table bench/quench_accuracy.py plots.
@@ -136,14 +137,42 @@ static int make_mesh(WearCtx *ctx, int geom, int order, int n, WearMesh **out,
   return rc;
 }
 
+/* 0: one set of tables; 1: the given values as austenite's own keys and wrong common ones
+ * (what only the other phases would use); 2: the given values both common and for every
+ * phase, with the composition of 25CrMo4 (metallurgy possible); 3: one set of tables with
+ * that composition. */
+static int const_steel_phases = 0;
+
 static int add_const_steel(WearScene *s, double k, double rho, double cp) {
   WearMaterial *m;
   int rc = wear_material_create(wear_scene_ctx(s), "const", "steel", &m);
   if (rc)
     return rc;
-  wear_material_set(m, "thermal.conductivity", "W/(m K)", 1, &k);
-  wear_material_set(m, "density", "kg/m^3", 1, &rho);
-  wear_material_set(m, "thermal.specific_heat", "J/(kg K)", 1, &cp);
+  static const char *const phase[5] = {"austenite", "ferrite", "pearlite", "bainite",
+                                       "martensite"};
+  double wrong[3] = {99, 7000, 900};
+  const int own = const_steel_phases == 1;
+  wear_material_set(m, "thermal.conductivity", "W/(m K)", 1, own ? &wrong[0] : &k);
+  wear_material_set(m, "density", "kg/m^3", 1, own ? &wrong[1] : &rho);
+  wear_material_set(m, "thermal.specific_heat", "J/(kg K)", 1, own ? &wrong[2] : &cp);
+  for (int p = 0; p < (const_steel_phases == 1 ? 1 : const_steel_phases == 2 ? 5 : 0); p++) {
+    char key[96];
+    snprintf(key, sizeof key, "thermal.%s.conductivity", phase[p]);
+    wear_material_set(m, key, "W/(m K)", 1, &k);
+    snprintf(key, sizeof key, "thermal.%s.density", phase[p]);
+    wear_material_set(m, key, "kg/m^3", 1, &rho);
+    snprintf(key, sizeof key, "thermal.%s.specific_heat", phase[p]);
+    wear_material_set(m, key, "J/(kg K)", 1, &cp);
+  }
+  if (const_steel_phases >= 2) {
+    static const char *const el[5] = {"C", "Si", "Mn", "Cr", "Mo"};
+    static const double wt[5] = {0.25, 0.25, 0.75, 1.05, 0.22};
+    for (int i = 0; i < 5; i++) {
+      char key[32];
+      snprintf(key, sizeof key, "composition.%s", el[i]);
+      wear_material_set(m, key, "wt%", 1, &wt[i]);
+    }
+  }
   rc = wear_scene_add_material(s, m);
   wear_material_destroy(&m);
   return rc;
@@ -161,6 +190,7 @@ typedef struct Result {
  * must be multiples of dt. */
 static const char *robin_mass = "auto"; /* the 'mass' parameter of run_robin's scenes */
 static double robin_euler_dt = 0;        /* > 0: integrator = euler with this step */
+static const char *robin_bounds = "stop"; /* the 'bounds' parameter of run_robin's scenes */
 
 static int run_robin(WearCtx *ctx, int geom, int order, int n, double h, double rtol, double dt,
                      const double *times, int ntimes, Result *r) {
@@ -189,6 +219,7 @@ static int run_robin(WearCtx *ctx, int geom, int order, int n, double h, double 
     wear_effect_set_real(e, "rtol", rtol);
     wear_effect_set_real(e, "atol", rtol * 100);
     wear_effect_set_string(e, "mass", robin_mass);
+    wear_effect_set_string(e, "bounds", robin_bounds);
     if (robin_euler_dt > 0) {
       wear_effect_set_string(e, "integrator", "euler");
       wear_effect_set_real(e, "euler_dt", robin_euler_dt);
@@ -318,16 +349,33 @@ static void test_energy(WearCtx *ctx) {
   const double *d;
   const char *cols;
   CHECK_OK(ctx, wear_scene_series(s, "quench.energy", &nrows, &ncols, &d, &cols));
-  CHECK(nrows == 240 && ncols == 5);
+  CHECK(nrows == 240 && ncols == 8);
+  double released = 0, lag = 0;
   for (int64_t i = 0; i < nrows; i++) {
     latent += d[i * ncols + 3];
+    released += d[i * ncols + 5];
     worst = fmax(worst, fabs(d[i * ncols + 4]));
+    lag = fmax(lag, fabs(d[i * ncols + 6]));
+    if (getenv("QUENCH_ROWS"))
+      printf("row %g: in %.4f released %.4f deferred %.4f\n", d[i * ncols], d[i * ncols + 3],
+             d[i * ncols + 5], d[i * ncols + 6]);
   }
+  const double deferred = d[(nrows - 1) * ncols + 6];
+  printf("energy: latent heat released by the phases %.4f J, received by the heat equation "
+         "%.4f J, deferred at the end %.3g J, most deferred after a step %.3g J\n", released,
+         latent, deferred, lag);
   printf("energy: 25CrMo4 cylinder 10 x 20 mm in water, 120 s: worst step residual %.2e, latent "
          "heat released %.1f J\n",
          worst, latent);
   CHECK(worst < 1e-6);
   CHECK(latent > 0);
+  /* The latent heat enters the step that releases it; what a step leaves over (a change of T
+   * below latent_tolerance = 0.1 K at every node) is deferred to the next, so: the books
+   * close to round-off (released = received + deferred; 1e-9 relative: sums of 240 steps of
+   * ~20 J), and the deferred heat never exceeds 0.1 K times the bar's heat capacity
+   * (pi 0.01^2 0.02 m^3 x the largest rho c_p of the table, 7850 x 743 J/(m^3 K) = 36.6 J/K). */
+  CHECK(fabs(released - latent - deferred) <= 1e-9 * released);
+  CHECK(lag <= 0.1 * M_PI * 0.01 * 0.01 * 0.02 * 7850 * 743);
   const char *ph[] = {"ferrite", "pearlite", "bainite", "martensite", "austenite"};
   WearField *f[5], *T, *hv;
   for (int k = 0; k < 5; k++)
@@ -357,33 +405,116 @@ static void test_energy(WearCtx *ctx) {
   wear_scene_destroy(&s);
 }
 
+/* ---- per-phase properties ------------------------------------------------------------- */
+static void test_phases(WearCtx *ctx) {
+  Result one, mix;
+  /* All-austenite limit: metallurgy off keeps every node austenite, so a steel whose
+   * austenite has k 30, rho 7800, c_p 500 of its own (and 99, 7000, 900 as the common
+   * tables the other phases would take) must give the single-table run exactly: the mixture
+   * weights are 1 and 0, so every sum is the austenite value itself (bit for bit). */
+  CHECK_OK(ctx, run_robin(ctx, SLAB, 1, 20, 1500, 1e-7, 2.0, ref_times, 3, &one));
+  const_steel_phases = 1;
+  CHECK_OK(ctx, run_robin(ctx, SLAB, 1, 20, 1500, 1e-7, 2.0, ref_times, 3, &mix));
+  const_steel_phases = 0;
+  double diff = 0;
+  for (int k = 0; k < 3; k++)
+    diff = fmax(diff, fmax(fabs(one.centre[k] - mix.centre[k]),
+                           fabs(one.surface[k] - mix.surface[k])));
+  printf("phases: all-austenite limit: max |T - T_single| = %g K, analytic error %.4f K\n", diff,
+         max_error(&mix, ref_bi1[SLAB], 3));
+  CHECK(diff == 0);
+  CHECK(max_error(&mix, ref_bi1[SLAB], 3) < 0.2); /* P1 n = 20: 0.154 K (robin table) */
+  /* Same tables for every phase, metallurgy and latent heat on (25CrMo4's composition): the
+   * phases change, the mixture must not.  The enthalpy is re-based at each change (by
+   * round-off only) and IDA restarts there, so the two runs take different step sequences
+   * and settle each step's latent heat separately, each to latent_tolerance (0.1 K): they
+   * agree within that. */
+  WearMesh *m;
+  WearScene *sc[2];
+  WearEffect *e;
+  double tc[2] = {0, 0}, hv[2] = {0, 0};
+  for (int v = 0; v < 2; v++) {
+    const_steel_phases = v ? 2 : 3;
+    CHECK_OK(ctx, wear_mesh_cylinder(ctx, 0.01, 0.005, 3, 1, 1, &m));
+    CHECK_OK(ctx, quench_scene(ctx, &m, "side", "top,bottom", 1.0, &sc[v], &e));
+    CHECK_OK(ctx, add_const_steel(sc[v], 30, 7800, 500));
+    wear_effect_set_string(e, "steel", "const");
+    wear_effect_set_real(e, "rtol", 1e-7);
+    CHECK_OK(ctx, wear_scene_setup(sc[v]));
+    for (int i = 0; i < 60 && !check_failures; i++)
+      CHECK_OK(ctx, wear_scene_step(sc[v]));
+    if (check_failures)
+      return;
+    WearField *T, *H;
+    CHECK_OK(ctx, wear_scene_field(sc[v], "temperature", &T));
+    CHECK_OK(ctx, wear_scene_field(sc[v], "hardness", &H));
+    tc[v] = wear_field_data(T)[0];
+    hv[v] = wear_field_data(H)[0];
+  }
+  const_steel_phases = 0;
+  WearField *Ta, *Tb;
+  CHECK_OK(ctx, wear_scene_field(sc[0], "temperature", &Ta));
+  CHECK_OK(ctx, wear_scene_field(sc[1], "temperature", &Tb));
+  diff = 0;
+  for (int64_t i = 0; i < wear_field_count(Ta); i++)
+    diff = fmax(diff, fabs(wear_field_data(Ta)[i] - wear_field_data(Tb)[i]));
+  int64_t nrows;
+  int ncols;
+  const double *d;
+  const char *cols;
+  double shift = 0;
+  CHECK_OK(ctx, wear_scene_series(sc[1], "quench.energy", &nrows, &ncols, &d, &cols));
+  for (int64_t i = 0; i < nrows; i++)
+    shift = fmax(shift, fabs(d[i * ncols + 7]));
+  printf("phases: identical per-phase tables, 60 s with phases changing: max |dT| %.3g K "
+         "(node 0: %.4f vs %.4f K, %.1f vs %.1f HV), largest enthalpy shift of a step %.3g J\n",
+         diff, tc[0], tc[1], hv[0], hv[1], shift);
+  CHECK(diff < 0.1);
+  CHECK(hv[1] > 450); /* the phases did change: martensite formed */
+  CHECK(shift < 1e-6); /* the same H for every phase: round-off of ~1e3 J per node */
+  wear_scene_destroy(&sc[0]);
+  wear_scene_destroy(&sc[1]);
+}
+
 /* ---- hard cases ------------------------------------------------------------------------- */
 static void test_hard(WearCtx *ctx) {
-  /* Bi = 67 on a coarse slab (2.5 mm P1 cells, 5 mm P2 cells).  Lumped capacity keeps P1
-   * monotone (an M-matrix), so nothing leaves [bath, start]: asserted.  P2 is not monotone with
-   * any mass matrix: HRZ-lumped P2 overshoots the start by tens of kelvin, consistent P2 by
-   * hundreds, in the first steps, next to the shocked face.  Printed, not asserted; the docs
-   * advise P1 (lumped) for shocks on coarse meshes. */
-  static const struct {
-    int order;
-    const char *mass;
-    double tol;
-  } hard[] = {{1, "lumped", 1e-3}, {2, "lumped", -1}, {2, "consistent", -1}};
-  for (int i = 0; i < 3; i++) {
-    Result r;
-    double times[1] = {20};
-    robin_mass = hard[i].mass;
-    CHECK_OK(ctx, run_robin(ctx, SLAB, hard[i].order, hard[i].order == 1 ? 8 : 4, 1e5, 1e-6,
-                            0.05, times, 1, &r));
-    printf("hard: h = 1e5, P%d %s coarse slab: T in [%.4f, %.4f] K (bath %.2f, start %.2f), "
-           "energy %.1e\n",
-           hard[i].order, hard[i].mass, r.tmin, r.tmax, T_BATH, T_START, r.energy);
-    if (hard[i].tol >= 0) {
-      CHECK(r.tmin >= T_BATH - hard[i].tol);
-      CHECK(r.tmax <= T_START + hard[i].tol);
-    }
-    CHECK(r.energy < 1e-6);
+  /* Bi = 67 (h = 1e5) on a slab; the exact solution stays in [bath, start] (maximum
+   * principle), and so must every answer the plugin returns, within bound_tolerance (1 K, the
+   * default): either the discretisation keeps it or the run stops with a message. */
+  Result r;
+  double times[1] = {2};
+  /* Lumped P1 on this mesh (right-angled tets: an M-matrix) is monotone: 2.5 mm cells, T must
+   * stay in [bath, start] to within 1e-3 K (the IDA tolerance on T is rtol 1e-6 x 1123 K). */
+  robin_mass = "lumped";
+  CHECK_OK(ctx, run_robin(ctx, SLAB, 1, 8, 1e5, 1e-6, 0.05, times, 1, &r));
+  printf("hard: h = 1e5, P1 lumped, 2.5 mm cells: T in [%.4f, %.4f] K (bath %.2f, start %.2f), "
+         "energy %.1e\n", r.tmin, r.tmax, T_BATH, T_START, r.energy);
+  CHECK(r.tmin >= T_BATH - 1e-3);
+  CHECK(r.tmax <= T_START + 1e-3);
+  CHECK(r.energy < 1e-6);
+  /* P2 is not monotone with any mass matrix.  On 5 mm cells (node spacing 2.5 mm, alpha dt /
+   * dx^2 = 0.06 at the first output, 0.05 s) the excursion at that output is 20 K (HRZ
+   * lumped; 66 K later) and 227 K (consistent), measured with bounds = off (bench study
+   * "shock"): the default bounds = stop
+   * must refuse to go on, naming the excursion and the node spacing it needs. */
+  static const char *const masses[2] = {"lumped", "consistent"};
+  for (int i = 0; i < 2; i++) {
+    robin_mass = masses[i];
+    int rc = run_robin(ctx, SLAB, 2, 4, 1e5, 1e-6, 0.05, times, 1, &r);
+    const char *msg = wear_ctx_last_error(ctx);
+    printf("hard: h = 1e5, P2 %s, 5 mm cells: status %d: %s\n", masses[i], rc, msg);
+    CHECK(rc == WEAR_ERR_SOLVER);
+    CHECK(strstr(msg, "maximum principle") && strstr(msg, "above start_temperature"));
+    CHECK(strstr(msg, "node spacing") && strstr(msg, "0.62 mm")); /* sqrt(alpha 0.05 s) */
   }
+  /* With the spacing the message asks for (20 cells, node spacing 0.5 mm < 0.62 mm),
+   * consistent P2 stays inside: the study measured 0.008 K at 0.625 mm; 1e-2 K asserted. */
+  robin_mass = "consistent";
+  CHECK_OK(ctx, run_robin(ctx, SLAB, 2, 20, 1e5, 1e-6, 0.05, times, 1, &r));
+  printf("hard: h = 1e5, P2 consistent, 1 mm cells: T in [%.4f, %.4f] K\n", r.tmin, r.tmax);
+  CHECK(r.tmin >= T_BATH - 1e-2);
+  CHECK(r.tmax <= T_START + 1e-2);
+  CHECK(r.energy < 1e-6);
   robin_mass = "auto";
   /* A step of h at the rewetting temperature (500 -> 12000 W/(m^2 K) across 1 K at 773 K). */
   WearMesh *m;
@@ -413,18 +544,26 @@ static void test_hard(WearCtx *ctx) {
   const double *d;
   const char *cols;
   CHECK_OK(ctx, wear_scene_series(s, "quench.probes", &nrows, &ncols, &d, &cols));
-  int monotone = 1;
-  double lo = INFINITY, hi = -INFINITY;
+  double lo = INFINITY, hi = -INFINITY, rise = 0, rise_t = 0, rise_T = 0;
   for (int64_t i = 1; i < nrows; i++)
     for (int c = 1; c < ncols; c++) {
-      monotone &= d[i * ncols + c] <= d[(i - 1) * ncols + c] + 1e-6;
+      double up = d[i * ncols + c] - d[(i - 1) * ncols + c];
+      if (up > rise) {
+        rise = up;
+        rise_t = d[i * ncols];
+        rise_T = d[i * ncols + c];
+      }
       lo = fmin(lo, d[i * ncols + c]);
       hi = fmax(hi, d[i * ncols + c]);
     }
-  printf("hard: step in h at 773 K: probes %s, %lld rows, T in [%.2f, %.2f] K, monotone %d\n",
-         cols, (long long)nrows, lo, hi, monotone);
-  CHECK(monotone); /* recalescence aside (latent heat small here), a quench only cools */
-  CHECK(lo >= T_BATH - 1e-3);
+  printf("hard: step in h at 773 K: probes %s, %lld rows, T in [%.4f, %.4f] K, largest rise "
+         "%.4g K (at %g s, %.2f K)\n", cols, (long long)nrows, lo, hi, rise, rise_t, rise_T);
+  /* A quench only cools, here with no recalescence at the probes (monotone to 1e-6 K when
+   * the latent heat lagged a step), and nothing goes below the bath.  The tolerance of both
+   * is latent_tolerance (0.1 K): the latent source of a step is settled to it, and what is
+   * left over, of either sign, enters the next step. */
+  CHECK(rise <= 0.1);
+  CHECK(lo >= T_BATH - 0.1);
   wear_scene_destroy(&s);
 }
 
@@ -561,10 +700,11 @@ static void test_jominy(WearCtx *ctx) {
 
 /* ---- checkpoint ------------------------------------------------------------------------ */
 static void test_checkpoint(WearCtx *ctx) {
-  /* 10 steps, checkpoint, 10 more; then load the checkpoint, set up, 10 steps: the fields
-   * must match the straight run to within the integration tolerance, not bit for bit: the
-   * checkpoint holds y and y' but not IDA's step history (SUNDIALS has no public API for it),
-   * so the restarted run begins again at order 1. */
+  /* 10 steps, checkpoint, 10 more; then load the checkpoint, set up, 10 steps: every field
+   * must equal the straight run's bit for bit.  Both runs restart IDA (order 1, the stored
+   * initial step, a fresh KLU factorisation) at every output boundary, so the state after a
+   * boundary is a function of what the checkpoint holds.  Latent heat is on (25CrMo4 in
+   * water, the transformation runs during the 20 s), so the repeated passes are covered. */
   WearMesh *m;
   WearScene *s, *r = NULL;
   WearEffect *e;
@@ -582,24 +722,29 @@ static void test_checkpoint(WearCtx *ctx) {
     CHECK_OK(ctx, wear_scene_setup(r));
     for (int i = 0; i < 10; i++)
       CHECK_OK(ctx, wear_scene_step(r));
-    const char *names[] = {"temperature", "martensite", "bainite", "hardness", "t85"};
-    for (int k = 0; k < 5; k++) {
+    const char *names[] = {"temperature", "ferrite", "pearlite", "bainite", "martensite",
+                           "austenite", "hardness", "cooling_rate_700", "t85"};
+    double mart = 0;
+    for (int k = 0; k < 9; k++) {
       WearField *a, *b;
       CHECK_OK(ctx, wear_scene_field(s, names[k], &a));
       CHECK_OK(ctx, wear_scene_field(r, names[k], &b));
-      double worst = 0;
-      for (int64_t i = 0; i < wear_field_count(a); i++) {
-        double x = wear_field_data(a)[i], y = wear_field_data(b)[i];
-        if (!(isnan(x) && isnan(y)))
-          worst = fmax(worst, fabs(x - y));
-      }
-      printf("checkpoint: %s differs by at most %g after the restart\n", names[k], worst);
-      static const double tol[5] = {0.05, 1e-4, 1e-4, 0.5, 0.01}; /* K, 1, 1, HV, s */
-      CHECK(worst <= tol[k]);
+      int64_t n = wear_field_count(a), differ = 0;
+      CHECK(n == wear_field_count(b));
+      for (int64_t i = 0; i < n; i++)
+        differ += memcmp(&wear_field_data(a)[i], &wear_field_data(b)[i], sizeof(double)) != 0;
+      if (k == 4)
+        for (int64_t i = 0; i < n; i++)
+          mart = fmax(mart, wear_field_data(a)[i]);
+      printf("checkpoint: %s: %lld of %lld values differ after the restart\n", names[k],
+             (long long)differ, (long long)n);
+      CHECK(differ == 0);
     }
+    CHECK(mart > 0.5); /* the transformation did run across the checkpoint */
     wear_scene_destroy(&r);
   }
   remove(path);
+  remove("quench_checkpoint_test.xdmf"); /* the HDF5 writer's sidecar */
   wear_scene_destroy(&s);
 }
 
@@ -655,6 +800,58 @@ static void bench_chisel(WearCtx *ctx, int order, int nx) {
   wear_scene_destroy(&s);
 }
 
+/* Thermal shock (h = 1e5, Bi = 67) on the slab: the largest excursion outside [bath, start]
+ * against the surface cell size, the element order and mass matrix, with the stop check off. */
+static void bench_shock(WearCtx *ctx, int order, const char *mass, int n, double dt) {
+  Result r;
+  double times[1] = {2};
+  robin_mass = mass;
+  robin_bounds = "off";
+  int rc = run_robin(ctx, SLAB, order, n, 1e5, 1e-6, dt, times, 1, &r);
+  robin_mass = "auto";
+  robin_bounds = "stop";
+  if (rc)
+    return;
+  double cell = L_REF / n / order; /* node spacing */
+  double excess = fmax(fmax(T_BATH - r.tmin, r.tmax - T_START), 0);
+  printf("shock,slab,%d,%d,%lld,ida,%g,%.4f,%.4f,%.2e,%s mass; h dx/k %.1f; alpha dt/dx^2 %.3g\n",
+         order, n, (long long)r.nnodes, dt, r.wall, excess, r.energy, mass, 1e5 * cell / 30,
+         30.0 / 7800 / 500 * dt / (cell * cell));
+  fflush(stdout);
+}
+
+/* `cct`: cooling curves on the axis of the Jominy bar (the test's scene) at 1.5, 5, 9, 13, 20
+ * and 50 mm from the quenched end, as CSV (time and T in K), for bench/quench_cct.py. */
+static void print_cct_curves(WearCtx *ctx) {
+  WearMesh *m;
+  WearScene *s;
+  WearEffect *e;
+  if (wear_mesh_cylinder(ctx, 0.0125, 0.1, 3, 50, 1, &m) ||
+      quench_scene(ctx, &m, "bottom", "side,top", 1.0, &s, &e))
+    return;
+  wear_effect_set_real(e, "h_scale", 3.0);
+  wear_effect_set_real(e, "rtol", 1e-5);
+  wear_effect_set_real(e, "atol", 1e-2);
+  wear_effect_set_string(e, "probes", "0,0,0.0015;0,0,0.005;0,0,0.009;0,0,0.013;0,0,0.02;0,0,0.05");
+  int rc = wear_scene_setup(s);
+  for (int i = 0; i < 600 && !rc; i++)
+    rc = wear_scene_step(s);
+  int64_t nrows;
+  int ncols;
+  const double *d;
+  const char *cols;
+  if (rc || wear_scene_series(s, "quench.probes", &nrows, &ncols, &d, &cols)) {
+    fprintf(stderr, "cct: %s\n", wear_ctx_last_error(ctx));
+    wear_scene_destroy(&s);
+    return;
+  }
+  printf("%s\n", cols);
+  for (int64_t i = 0; i < nrows; i++)
+    for (int c = 0; c < ncols; c++)
+      printf("%.6g%s", d[i * ncols + c], c + 1 < ncols ? "," : "\n");
+  wear_scene_destroy(&s);
+}
+
 static void bench(WearCtx *ctx, const char *what) {
   static const int sizes[3][2][5] = {
       {{10, 20, 40, 80, 160}, {5, 10, 20, 40, 80}},
@@ -674,6 +871,17 @@ static void bench(WearCtx *ctx, const char *what) {
     for (int i = 0; i < 8; i++)
       bench_row(ctx, "time", CYLINDER, 2, 8, 1e-8, dts[i]);
   }
+  if (!strcmp(what, "shock") || !strcmp(what, "all")) {
+    static const int ns[] = {4, 8, 16, 32, 64};
+    static const double dts[] = {0.05, 0.5};
+    for (int o = 1; o <= 2; o++)
+      for (int k = 0; k < 2; k++)
+        for (int i = 0; i < 5; i++) {
+          bench_shock(ctx, o, "lumped", ns[i] / o, dts[k]);
+          if (o == 2)
+            bench_shock(ctx, o, "consistent", ns[i] / o, dts[k]);
+        }
+  }
   if (!strcmp(what, "chisel") || !strcmp(what, "all")) {
     int nx = getenv("QUENCH_CHISEL_NX") ? atoi(getenv("QUENCH_CHISEL_NX")) : 100;
     bench_chisel(ctx, 1, nx);
@@ -690,10 +898,16 @@ int main(int argc, char **argv) {
   if (wear_ctx_create(&ctx))
     return 1;
   const char *mode = argc > 1 ? argv[1] : "robin";
+  if (getenv("QUENCH_DEBUG")) /* the plugin's per-step log on stderr */
+    wear_ctx_set_log(ctx, log_stderr, NULL, WEAR_LOG_DEBUG);
   if (!strcmp(mode, "robin"))
     test_robin(ctx);
   else if (!strcmp(mode, "energy"))
     test_energy(ctx);
+  else if (!strcmp(mode, "cct"))
+    print_cct_curves(ctx);
+  else if (!strcmp(mode, "phases"))
+    test_phases(ctx);
   else if (!strcmp(mode, "hard"))
     test_hard(ctx);
   else if (!strcmp(mode, "params"))
@@ -703,8 +917,6 @@ int main(int argc, char **argv) {
   else if (!strcmp(mode, "jominy"))
     test_jominy(ctx);
   else if (!strcmp(mode, "one") && argc > 5) { /* one geometry order n rtol: a single run */
-    if (getenv("QUENCH_DEBUG"))
-      wear_ctx_set_log(ctx, log_stderr, NULL, WEAR_LOG_DEBUG);
     Result r;
     int g = atoi(argv[2]);
     CHECK_OK(ctx, run_robin(ctx, g, atoi(argv[3]), atoi(argv[4]), 1500, atof(argv[5]), 2.0,
