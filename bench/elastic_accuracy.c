@@ -26,6 +26,9 @@ static double now(void) {
 }
 
 static const char *bench_ordering = "metis";
+/* Material zones of the elastic effect (its `zones` key), set for the chisel runs only (the
+ * carbide tip of --chisel-zones); NULL: steel everywhere. */
+static const char *bench_zones = NULL;
 
 typedef void (*MapFn)(const double p[3], double x[3]);
 
@@ -126,6 +129,8 @@ static WearScene *run_scene(WearCtx *ctx, WearMesh *m, int order, double nu, con
   wear_effect_set_string(e, "traction", trac);
   wear_effect_set_string(e, "force_field", "probe_force");
   wear_effect_set_string(e, "ordering", bench_ordering);
+  if (bench_zones)
+    wear_effect_set_string(e, "zones", bench_zones);
   reset_peak();
   double t0 = now();
   if (wear_scene_setup(s) || wear_scene_step(s)) {
@@ -348,6 +353,8 @@ typedef struct ChiselCfg {
   double probe[3];
   int have_probe;
   long max_dofs;
+  const char *zones; /* elastic `zones` (e.g. the carbide tip) or NULL */
+  int levels[2];     /* mesh file: refinement levels for P1 and P2 */
 } ChiselCfg;
 
 /* Text mesh: "nn nt nf npt", nodes, tets, boundary triangles "a b c region". */
@@ -564,7 +571,9 @@ static int chisel_run(WearCtx *ctx, WearMesh *m, int order, const ChiselCfg *cfg
     }
   }
   double tn = sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+  bench_zones = cfg->zones;
   WearScene *s = run_scene(ctx, m, order, 0.3, disp, cfg->traction, r);
+  bench_zones = NULL;
   if (!s)
     return 1;
   WearMesh *sm = wear_scene_mesh(s);
@@ -644,6 +653,33 @@ static int richardson(const double h[3], const double q[3], double *qstar, doubl
   return 1;
 }
 
+/* A copy of a 4- or 10-node mesh of the given order: its corners as 4-node tets for P1, made
+ * 10-node for P2; the regions and boundary kept. */
+static WearMesh *order_copy(WearCtx *ctx, WearMesh *src, int order) {
+  const int npt = wear_mesh_nodes_per_tet(src);
+  int64_t nt = wear_mesh_tet_count(src);
+  int64_t *c = malloc((size_t)nt * 4 * sizeof *c);
+  WearMesh *m = NULL;
+  if (!c || wear_mesh_create(ctx, &m)) {
+    free(c);
+    return NULL;
+  }
+  for (int64_t e = 0; e < nt; e++)
+    for (int k = 0; k < 4; k++)
+      c[4 * e + k] = wear_mesh_tets(src)[npt * e + k];
+  int32_t id;
+  for (int r = 0; r < wear_mesh_region_count(src); r++)
+    wear_mesh_add_region(m, wear_mesh_region_name(src, r), &id);
+  wear_mesh_set_nodes(m, wear_mesh_node_count(src), wear_mesh_nodes(src));
+  wear_mesh_set_tets(m, nt, 4, c);
+  wear_mesh_set_boundary(m, wear_mesh_tri_count(src), wear_mesh_tris(src),
+                         wear_mesh_tri_regions(src));
+  free(c);
+  if (order == 2)
+    wear_mesh_make_quadratic(m);
+  return m;
+}
+
 static void chisel(WearCtx *ctx, const ChiselCfg *cfg, int quick) {
   /* plate: cells across the width; file: refinement levels */
   const int ny1[] = {5, 10, 15, 20, 30}, ny2[] = {5, 10, 15};
@@ -657,10 +693,10 @@ static void chisel(WearCtx *ctx, const ChiselCfg *cfg, int quick) {
   double vm[2][8], hs[2][8];
   int nrun[2] = {0, 0};
   for (int order = 1; order <= 2; order++) {
-    const int nlev = cfg->text ? (order == 1 ? 3 : 2) : (order == 1 ? n1 : n2);
+    const int nlev = cfg->text ? cfg->levels[order - 1] : (order == 1 ? n1 : n2);
     WearMesh *level = NULL; /* file: the current refinement (4-node) */
     for (int i = 0; i < nlev; i++) {
-      WearMesh *m = NULL;
+      WearMesh *m = NULL, *src = NULL;
       double h;
       if (cfg->text) {
         WearMesh *next = i == 0 ? NULL : refine(ctx, level ? level : base);
@@ -670,26 +706,9 @@ static void chisel(WearCtx *ctx, const ChiselCfg *cfg, int quick) {
           if (!level)
             break;
         }
-        WearMesh *src = level ? level : base;
+        src = level ? level : base;
         h = pow(0.5, i);
-        /* a copy of the right order: 4-node corners for P1, 10-node for P2 */
-        const int npt = wear_mesh_nodes_per_tet(src);
-        int64_t nt = wear_mesh_tet_count(src);
-        int64_t *c = malloc((size_t)nt * 4 * sizeof *c);
-        for (int64_t e = 0; e < nt; e++)
-          for (int k = 0; k < 4; k++)
-            c[4 * e + k] = wear_mesh_tets(src)[npt * e + k];
-        int32_t id;
-        wear_mesh_create(ctx, &m);
-        for (int r = 0; r < wear_mesh_region_count(src); r++)
-          wear_mesh_add_region(m, wear_mesh_region_name(src, r), &id);
-        wear_mesh_set_nodes(m, wear_mesh_node_count(src), wear_mesh_nodes(src));
-        wear_mesh_set_tets(m, nt, 4, c);
-        wear_mesh_set_boundary(m, wear_mesh_tri_count(src), wear_mesh_tris(src),
-                               wear_mesh_tri_regions(src));
-        free(c);
-        if (order == 2)
-          wear_mesh_make_quadratic(m);
+        m = order_copy(ctx, src, order);
       } else {
         m = plate(ctx, order == 1 ? ny1[i] : ny2[i], order);
         h = 0.05 / (order == 1 ? ny1[i] : ny2[i]);
@@ -703,9 +722,25 @@ static void chisel(WearCtx *ctx, const ChiselCfg *cfg, int quick) {
         wear_mesh_destroy(&m);
         break;
       }
-      Run *r = &runs[order - 1][nrun[order - 1]];
-      if (chisel_run(ctx, m, order, cfg, r, &vm[order - 1][nrun[order - 1]]))
+      /* timings: medians of bench_reps runs (one when the first step takes over 5 s); each run
+       * takes a copy of the mesh */
+      Run *r = &runs[order - 1][nrun[order - 1]], tries[8];
+      int ntry = 0, failed = 0;
+      for (;;) {
+        WearMesh *copy = ntry == 0 ? m
+                         : src      ? order_copy(ctx, src, order)
+                                    : plate(ctx, order == 1 ? ny1[i] : ny2[i], order);
+        if (!copy ||
+            chisel_run(ctx, copy, order, cfg, &tries[ntry], &vm[order - 1][nrun[order - 1]])) {
+          failed = 1;
+          break;
+        }
+        if (++ntry >= bench_reps || tries[ntry - 1].first_s > 5)
+          break;
+      }
+      if (failed)
         break;
+      median_runs(tries, ntry, r);
       r->k = cfg->text ? i : (order == 1 ? ny1[i] : ny2[i]);
       hs[order - 1][nrun[order - 1]] = h;
       nrun[order - 1]++;
@@ -727,6 +762,19 @@ static void chisel(WearCtx *ctx, const ChiselCfg *cfg, int quick) {
   } else if (n > 0) {
     ref1 = runs[1][n - 1].value;
     ref2 = vm[1][n - 1];
+  }
+  if (n < 3 && nrun[0] >= 3) { /* an independent estimate: the three finest P1 levels */
+    const int m1 = nrun[0];
+    double q[3], v[3], hh[3] = {hs[0][m1 - 3], hs[0][m1 - 2], hs[0][m1 - 1]}, e1, e2, o1, o2;
+    for (int k = 0; k < 3; k++) {
+      q[k] = runs[0][m1 - 3 + k].value;
+      v[k] = vm[0][m1 - 3 + k];
+    }
+    richardson(hh, q, &e1, &o1);
+    richardson(hh, v, &e2, &o2);
+    fprintf(stderr, "chisel P1 extrapolation (three finest P1): tip displacement %.9e m "
+            "(observed order %.2f), von Mises at the probe %.9e Pa (observed order %.2f)\n",
+            e1, o1, e2, o2);
   }
   fprintf(stderr, "chisel reference (%s): mean tip displacement along the load %.9e m "
           "(observed P2 order %.2f), von Mises at the probe %.9e Pa (observed order %.2f); "
@@ -797,7 +845,8 @@ static void surface_map(WearCtx *ctx, int quick) {
 
 int main(int argc, char **argv) {
   int quick = 0, only_chisel = 0, le10_once = 0, probe_given = 0;
-  ChiselCfg cc = {NULL, "mount", "tip: -2e6, 0, -5e6", {0.160, 0.020, 0.020}, 1, 400000};
+  ChiselCfg cc = {NULL, "mount", "tip: -2e6, 0, -5e6", {0.160, 0.020, 0.020}, 1, 400000, NULL,
+                  {3, 2}};
   const char *reps = getenv("ELASTIC_REPS");
   if (reps && atoi(reps) >= 1 && atoi(reps) <= 8)
     bench_reps = atoi(reps);
@@ -822,6 +871,17 @@ int main(int argc, char **argv) {
     } else if (v && !strcmp(a, "--chisel-traction")) {
       cc.traction = v;
       i++;
+    } else if (v && !strcmp(a, "--chisel-zones")) {
+      cc.zones = v;
+      i++;
+    } else if (v && !strcmp(a, "--chisel-levels")) { /* "P1,P2" refinement levels of a file */
+      if (sscanf(v, "%d , %d", &cc.levels[0], &cc.levels[1]) != 2 || cc.levels[0] < 0 ||
+          cc.levels[0] > 6 || cc.levels[1] < 0 || cc.levels[1] > 6) {
+        fprintf(stderr, "elastic_accuracy: --chisel-levels '%s' is not 'P1,P2' with 0..6 "
+                "refinement levels each\n", v);
+        return 2;
+      }
+      i++;
     } else if (v && !strcmp(a, "--chisel-probe")) {
       probe_given = 1;
       cc.have_probe = sscanf(v, "%lf , %lf , %lf", &cc.probe[0], &cc.probe[1], &cc.probe[2]) == 3;
@@ -829,7 +889,7 @@ int main(int argc, char **argv) {
     } else {
       fprintf(stderr, "usage: %s [--quick] [--only-chisel] [--le10-once K] [--chisel-text FILE] "
               "[--chisel-fixed REGIONS] [--chisel-traction 'region: tx, ty, tz'] "
-              "[--chisel-probe x,y,z]\n", argv[0]);
+              "[--chisel-probe x,y,z] [--chisel-zones ZONES] [--chisel-levels P1,P2]\n", argv[0]);
       return 2;
     }
   }
