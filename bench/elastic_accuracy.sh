@@ -5,12 +5,15 @@
 # chisel's reference values), and, where CalculiX is installed (apt-get install calculix-ccx),
 # runs it on the same LE10 meshes: docs/elastic_peer_ccx.csv.
 #   bench/elastic_accuracy.sh [--quick] [--only-chisel] [--chisel-mesh FILE
-#       [--chisel-fixed REGIONS] [--chisel-traction 'region: tx, ty, tz'] [--chisel-probe x,y,z]]
+#       [--chisel-fixed REGIONS] [--chisel-traction 'region: tx, ty, tz'] [--chisel-probe x,y,z]
+#       [--chisel-zones ZONES] [--chisel-levels P1,P2]]
 # (from the repository root, after meson compile).  Without --chisel-mesh the chisel case is a
 # 250 x 50 x 20 mm plate meshed by the core (bench/elastic_accuracy.c says how); FILE is any
 # tetrahedral mesh meshio reads (.vtu, .msh, ...), regions "mount" (held) and "tip" (loaded) by
-# default.  Runs on one core (OMP/OpenBLAS threads 1) so timings compare across machines and
-# runs.  ELASTIC_MAX_DOFS (default 400000) skips larger chisel meshes.
+# default; ZONES is the elastic effect's `zones` (the carbide tip), P1,P2 the refinement levels
+# of FILE (default 3,2; bench/elastic_chisel.sh runs the real chisel).  Runs on one core
+# (OMP/OpenBLAS threads 1) so timings compare across machines and runs.  ELASTIC_MAX_DOFS
+# (default 400000) skips larger chisel meshes.
 set -eu
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${BUILD:-$root/build}

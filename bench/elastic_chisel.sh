@@ -10,6 +10,8 @@
 #   bench/elastic_chisel.sh [TARGET_EDGE_m (0.008)] [LEVELS 'P1,P2' (4,3)] [FORCE 'Fx,Fy,Fz' N
 #       (-1000,0,-500)]
 # (from the repository root, after meson compile with elastic and geometry on).  One thread.
+# The defaults take about 6 minutes on a loaded 2-core machine and a peak of 9 GB (the finest
+# P2 and P1 levels, 1.1 M equations each); ELASTIC_MAX_DOFS (here 1300000) skips larger levels.
 set -eu
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${BUILD:-$root/build}
@@ -17,6 +19,7 @@ out=${OUT:-$root/docs}
 target=${1:-0.008}
 levels=${2:-4,3}
 force=${3:--1000,0,-500}
+export ELASTIC_MAX_DOFS=${ELASTIC_MAX_DOFS:-1300000}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 export PYTHONPATH="$build${PYTHONPATH:+:$PYTHONPATH}" WEAR_DATA_PATH="$root/data"
