@@ -37,7 +37,8 @@ cp "$tmp/elastic_accuracy.csv" "$out/elastic_chisel.csv"
 {
   echo "bench/elastic_chisel.sh $target $levels $force ($(($(date +%s) - start)) s)"
   cat "$tmp/mesh.log"
-  sed "s|$tmp/||g" "$tmp/elastic_accuracy.log"
+  # the converted mesh lies in a temporary folder: keep its name only
+  sed 's|([^ ]*/chisel\.txt)|(chisel.vtu)|' "$tmp/elastic_accuracy.log"
 } > "$out/elastic_chisel.log"
 python3 "$root/bench/elastic_chisel_plot.py" "$out/elastic_chisel.csv" "$out/elastic_chisel.svg"
 echo "wrote $out/elastic_chisel.csv, $out/elastic_chisel.log and $out/elastic_chisel.svg"
