@@ -369,6 +369,91 @@ int wear_scene_surface_from_mesh(WearScene *scene, const char *name, const char 
   return WEAR_OK;
 }
 
+/* Move the validated geometry of fresh into surf (keeping its name, motion and address) and
+ * give every field on surf zeroed storage of the new triangle count.  The field buffers are
+ * allocated first, so running out of memory leaves everything as it was. */
+static int swap_surface_geometry(WearScene *scene, WearSurface *surf, WearSurface *fresh) {
+  int nf = 0;
+  for (int i = 0; i < scene->nfields; i++)
+    nf += scene->fields[i]->location == WEAR_LOC_SURFACE &&
+          !strcmp(scene->fields[i]->surface, surf->name);
+  double **data = wear_calloc((size_t)(nf > 0 ? nf : 1), sizeof *data);
+  int ok = data != NULL;
+  for (int i = 0, k = 0; ok && i < scene->nfields; i++) {
+    WearField *f = scene->fields[i];
+    if (f->location != WEAR_LOC_SURFACE || strcmp(f->surface, surf->name))
+      continue;
+    data[k] = wear_calloc((size_t)(fresh->ntris > 0 ? fresh->ntris : 1) * (size_t)f->ncomp,
+                          sizeof(double));
+    ok = data[k++] != NULL;
+  }
+  if (!ok) {
+    for (int k = 0; data && k < nf; k++)
+      free(data[k]);
+    free(data);
+    wear_surface_free(fresh);
+    return WEAR_ERROR(scene->ctx, WEAR_ERR_MEMORY, "surface '%s': out of memory for its fields",
+                      surf->name);
+  }
+  for (int i = 0, k = 0; i < scene->nfields; i++) {
+    WearField *f = scene->fields[i];
+    if (f->location != WEAR_LOC_SURFACE || strcmp(f->surface, surf->name))
+      continue;
+    free(f->data);
+    f->data = data[k++];
+    f->count = fresh->ntris;
+    f->generation = wear_next_generation();
+  }
+  free(data);
+  free(surf->xyz);
+  free(surf->tris);
+  free(surf->tri_region);
+  surf->xyz = fresh->xyz;
+  surf->tris = fresh->tris;
+  surf->tri_region = fresh->tri_region;
+  surf->nnodes = fresh->nnodes;
+  surf->ntris = fresh->ntris;
+  surf->generation = fresh->generation; /* new, from wear_surface_init */
+  memset(fresh, 0, sizeof *fresh);
+  return WEAR_OK;
+}
+
+static int surface_to_replace(WearScene *scene, const char *name, WearSurface **surf) {
+  *surf = find_surface(scene, name);
+  WEAR_CHECK(scene->ctx, *surf, WEAR_ERR_KEY, "replace surface: no surface '%s' in the scene",
+             name ? name : "(null)");
+  return WEAR_OK;
+}
+
+int wear_scene_replace_surface(WearScene *scene, const char *name, int64_t nnodes,
+                               const double *xyz, int64_t ntris, const int64_t *tris,
+                               const int32_t *region, WearSurface **out) {
+  if (!scene)
+    return WEAR_ERR_ARGUMENT;
+  WearSurface *surf, fresh;
+  WEAR_CALL(surface_to_replace(scene, name, &surf));
+  WEAR_CALL(wear_surface_init(&fresh, surf->name, nnodes, xyz, ntris, tris, region, scene->ctx));
+  WEAR_CALL(swap_surface_geometry(scene, surf, &fresh));
+  if (out)
+    *out = surf;
+  return WEAR_OK;
+}
+
+int wear_scene_replace_surface_from_mesh(WearScene *scene, const char *name, const char *regions,
+                                         WearSurface **out) {
+  if (!scene)
+    return WEAR_ERR_ARGUMENT;
+  WearSurface *surf, fresh;
+  WEAR_CALL(surface_to_replace(scene, name, &surf));
+  WEAR_CHECK(scene->ctx, scene->mesh, WEAR_ERR_STATE,
+             "replace surface '%s' from the mesh: the scene has no mesh", surf->name);
+  WEAR_CALL(wear_surface_from_mesh_regions(&fresh, surf->name, scene->mesh, regions, scene->ctx));
+  WEAR_CALL(swap_surface_geometry(scene, surf, &fresh));
+  if (out)
+    *out = surf;
+  return WEAR_OK;
+}
+
 int wear_scene_surface(WearScene *scene, const char *name, WearSurface **out) {
   if (!scene || !out)
     return WEAR_ERR_ARGUMENT;

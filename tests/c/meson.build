@@ -10,6 +10,7 @@ core_tests = {
   'hdf5': 'test_hdf5.c',
   'checkpoint_kill': 'test_checkpoint_kill.c',
   'geometry': 'test_geometry.c',
+  'surface_replace': 'test_surface_replace.c',
 }
 foreach name, src : core_tests
   exe = executable('test_' + name, src,

@@ -303,6 +303,20 @@ int wear_scene_add_surface(WearScene *scene, const char *name, int64_t nnodes,
 int wear_scene_surface_from_mesh(WearScene *scene, const char *name, const char *regions,
                                  WearSurface **out);
 int wear_scene_surface(WearScene *scene, const char *name, WearSurface **out);
+/* Replace the geometry (nodes, triangles, regions) of the existing surface `name` in place (a
+ * remesh): the WearSurface keeps its address, name and motion, and gets a new generation, so
+ * views of the old geometry go stale.  Every field on the surface is resized to the new
+ * triangle count and zero-filled with a new generation, even when the count is unchanged (the
+ * old values belong to the old triangles; the caller transfers them).  The new geometry is
+ * validated like wear_scene_add_surface's; on refusal the surface and its fields are left as
+ * they were. */
+int wear_scene_replace_surface(WearScene *scene, const char *name, int64_t nnodes,
+                               const double *xyz, int64_t ntris, const int64_t *tris,
+                               const int32_t *region, WearSurface **out);
+/* The same with the boundary triangles of the scene's (new) mesh in the named regions (NULL:
+ * all), numbered as wear_scene_surface_from_mesh numbers them. */
+int wear_scene_replace_surface_from_mesh(WearScene *scene, const char *name, const char *regions,
+                                         WearSurface **out);
 int wear_scene_surface_count(const WearScene *scene);
 WearSurface *wear_scene_surface_at(WearScene *scene, int index);
 /* The scene copies the material. */
