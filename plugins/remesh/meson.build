@@ -11,7 +11,7 @@ cgal_mesh3_lib = static_library('wear-cgal-mesh3', 'cgal_volume.cpp',
   pic: true)
 cgal_mesh3_dep = declare_dependency(link_with: cgal_mesh3_lib,
   include_directories: include_directories('.'))
-remesh_srcs = files('remesh.c', 'transfer.c', 'cgal_surface.cpp')
+remesh_srcs = files('remesh.c', 'transfer.c', 'conserve.c', 'surface_transfer.c', 'cgal_surface.cpp')
 wear_plugin_remesh = shared_module('wear-remesh', remesh_srcs,
   name_prefix: '',
   dependencies: [wear_dep, cgal_dep, m_dep, cgal_mesh3_dep],

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "remesh.h"
+#include "surface_transfer.h"
 #include "wear/plugin.h"
 
 static const WearParamSpec params[] = {
@@ -33,7 +34,9 @@ static const WearParamSpec params[] = {
   {"facet_size", WEAR_PARAM_REAL, "m", 0, NULL, 0, 1e3, 0, 0, NULL,
    "Mesh_3 upper bound on boundary facet circumradius; 0: target_edge"},
   {"facet_distance", WEAR_PARAM_REAL, "m", 0, NULL, 0, 1e3, 0, 0, NULL,
-   "Mesh_3 bound on the distance of facet centres to the surface; 0: target_edge / 10"},
+   "Mesh_3 bound on the distance of facet centres to the surface; 0: target_edge / 20 (the "
+   "region areas of a curved surface are kept to 0.1 % from about target / 20: see "
+   "docs/remesh.md)"},
   {"facet_angle", WEAR_PARAM_REAL, "deg", 25, NULL, 0, 30, 0, 0, NULL,
    "Mesh_3 lower bound on boundary facet angles (at most 30 to terminate)"},
   {"cell_size", WEAR_PARAM_REAL, "m", 0, NULL, 0, 1e3, 0, 0, NULL,
@@ -47,6 +50,15 @@ static const WearParamSpec params[] = {
   {"snap", WEAR_PARAM_REAL, "m", 0, NULL, 0, 1e3, 0, 0, NULL,
    "new nodes up to this far outside the old mesh are snapped onto it for the field transfer; "
    "0: target_edge / 2"},
+  {"conserve_volume", WEAR_PARAM_BOOL, "", 1, NULL, 0, 1, 0, 0, NULL,
+   "move the free surface nodes of each region along their normals by one offset so that the "
+   "region encloses the volume it did before the remesh (chords across a curved surface's "
+   "facet ridges lose volume); feature curves do not move"},
+  {"extensive_fields", WEAR_PARAM_STRING, "", 0,
+   "contact_force_slip, slip_distance, normal_impulse, contact_count", 0, 0, 0, 0, NULL,
+   "per-triangle fields of a carried surface that are sums over the triangle (their per-region "
+   "totals are conserved by the transfer); other surface fields take the nearest old "
+   "triangle's value"},
   {"series", WEAR_PARAM_STRING, "", 0, "remesh", 0, 0, 0, 0, NULL,
    "time series receiving one row per remesh (sizes, quality, volume, feature length)"},
 };
@@ -310,6 +322,28 @@ done:
   return WEAR_OK;
 }
 
+/* The volume-conserving offset (conserve.c) on the new surface s (its triangles index xyz, nn
+ * nodes), refused when it would move nodes by more than half the target edge: then the remesh
+ * changed the shape itself, not by chords. */
+static int conserve_volume(WearEffect *e, const RemeshSurf *old, int64_t nn, double *xyz,
+                           const RemeshSurf *s, double target, double feature_angle,
+                           RemeshConserveReport *cr) {
+  if (remesh_conserve_volume(old, nn, xyz, s->nt, s->tris, s->region, feature_angle, cr))
+    return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory for the volume correction");
+  if (fabs(cr->max_offset) > 0.5 * target)
+    return wear_effect_error(e, WEAR_ERR_MESH,
+                             "restoring the volume of region %d needs an offset of %.3g m, more "
+                             "than half the target edge (%.3g m): the remesh changed the shape "
+                             "(lower target_edge)",
+                             cr->worst_region, cr->max_offset, target);
+  if (cr->uncorrected != 0 && fabs(cr->uncorrected) > 1e-9 * fabs(cr->volume_old))
+    wear_effect_log(e, WEAR_LOG_WARNING,
+                    "a region with no free node (all on feature curves) changed its volume by "
+                    "%.3g m^3: not corrected",
+                    cr->uncorrected);
+  return WEAR_OK;
+}
+
 static int remesh_step(WearEffect *e, void *state, WearScene *scene, double *advance) {
   (void)state;
   *advance = 1;
@@ -328,6 +362,8 @@ static int remesh_step(WearEffect *e, void *state, WearScene *scene, double *adv
   WearMesh *nm = NULL;
   FieldCopy *fc = NULL;
   int nfc = 0;
+  RemeshSurfSnap *snaps = NULL;
+  int nsnaps = 0;
 
   RemeshCheck chk;
   rc = cgal_check_surface(&surf, &chk, msg, sizeof msg);
@@ -375,16 +411,33 @@ static int remesh_step(WearEffect *e, void *state, WearScene *scene, double *adv
       tosurf = &surf;
     }
   }
+  const int conserve = wear_effect_bool(e, "conserve_volume");
+  RemeshConserveReport cr;
+  memset(&cr, 0, sizeof cr);
   if (!wear_effect_bool(e, "tetrahedralise")) {
-    WearSurface *ws;
-    const char *name = wear_effect_string(e, "surface");
-    if (wear_scene_surface(scene, name, &ws) == WEAR_OK) {
-      rc = wear_effect_error(e, WEAR_ERR_STATE,
-                             "surface '%s' exists and the core cannot replace a surface yet",
-                             name);
+    if (conserve && tosurf == &rs &&
+        (rc = conserve_volume(e, &surf, rs.nv, rs.xyz, &rs, target, so.feature_angle, &cr)))
       goto out;
+    const char *name = wear_effect_string(e, "surface");
+    {
+      /* an existing surface of that name is replaced, its fields carried over */
+      WearSurface *ws = NULL;
+      for (int i = 0; i < wear_scene_surface_count(scene); i++)
+        if (!strcmp(wear_surface_name(wear_scene_surface_at(scene, i)), name))
+          ws = wear_scene_surface_at(scene, i);
+      if (ws) {
+        if ((rc = remesh_snap_surfaces(scene, NULL, name, wear_effect_string(e, "extensive_fields"),
+                                       &snaps, &nsnaps)))
+          goto out;
+        if ((rc = wear_scene_replace_surface(scene, name, tosurf->nv, tosurf->xyz, tosurf->nt,
+                                             tosurf->tris, tosurf->region, NULL)))
+          goto out;
+        if (nsnaps == 1 && (rc = remesh_transfer_surface_fields(scene, &snaps[0], msg, sizeof msg)))
+          rc = wear_effect_error(e, rc, "surface '%s': %s", name, msg);
+        goto out;
+      }
     }
-    wear_ctx_clear_error(wear_effect_ctx(e));
+    WearSurface *ws;
     rc = wear_scene_add_surface(scene, name, tosurf->nv, tosurf->xyz, tosurf->nt, tosurf->tris,
                                 tosurf->region, &ws);
     goto out;
@@ -395,7 +448,7 @@ static int remesh_step(WearEffect *e, void *state, WearScene *scene, double *adv
                                                         : target;
   vo.facet_distance = wear_effect_real(e, "facet_distance") > 0
                           ? wear_effect_real(e, "facet_distance")
-                          : target / 10;
+                          : target / 20;
   vo.facet_angle = wear_effect_real(e, "facet_angle");
   vo.cell_size = wear_effect_real(e, "cell_size") > 0 ? wear_effect_real(e, "cell_size") : target;
   vo.radius_edge = wear_effect_real(e, "radius_edge");
@@ -420,6 +473,8 @@ static int remesh_step(WearEffect *e, void *state, WearScene *scene, double *adv
     rc = wear_effect_error(e, rc, "tetrahedralisation: %s", msg);
     goto out;
   }
+  if (conserve && (rc = conserve_volume(e, &surf, nn, nxyz, &bnd, target, so.feature_angle, &cr)))
+    goto out;
   /* the new mesh: same region names in the same order, so region ids keep their meaning */
   WearCtx *ctx = wear_effect_ctx(e);
   if ((rc = wear_mesh_create(ctx, &nm)))
@@ -447,9 +502,25 @@ static int remesh_step(WearEffect *e, void *state, WearScene *scene, double *adv
     goto out;
   double re = max_radius_edge(wear_mesh_nodes(nm), wear_mesh_tet_count(nm),
                               wear_mesh_nodes_per_tet(nm), wear_mesh_tets(nm));
+  if (q.ninverted > 0 || q.ndegenerate > 0) {
+    rc = wear_effect_error(e, WEAR_ERR_MESH,
+                           "the new mesh has %lld inverted and %lld degenerate tets%s",
+                           (long long)q.ninverted, (long long)q.ndegenerate,
+                           conserve ? " after the volume-conserving offset (set "
+                                      "conserve_volume = false or lower target_edge)"
+                                    : "");
+    goto out;
+  }
+  /* the scene surfaces that are the old mesh's boundary follow it */
+  if ((rc = remesh_snap_surfaces(scene, old, NULL, wear_effect_string(e, "extensive_fields"),
+                                 &snaps, &nsnaps))) {
+    rc = wear_effect_error(e, rc, "out of memory copying the scene surfaces");
+    goto out;
+  }
   /* replace the mesh (the core resizes the fields to zero), then copy the values in */
   if ((rc = wear_scene_set_mesh(scene, &nm)))
     goto out;
+  old = NULL; /* destroyed by set_mesh */
   for (int i = 0; i < nfc; i++) {
     WearField *f;
     if ((rc = wear_scene_field(scene, fc[i].name, &f)))
@@ -463,20 +534,32 @@ static int remesh_step(WearEffect *e, void *state, WearScene *scene, double *adv
     }
     memcpy(wear_field_data(f), fc[i].data, sizeof(double) * (size_t)fc[i].n * fc[i].ncomp);
   }
-  double row[13] = {(double)wear_scene_step_count(scene), (double)nn, (double)nt, target,
+  for (int i = 0; i < nsnaps; i++) {
+    if ((rc = wear_scene_replace_surface_from_mesh(scene, snaps[i].name, snaps[i].regions, NULL)))
+      goto out;
+    if ((rc = remesh_transfer_surface_fields(scene, &snaps[i], msg, sizeof msg))) {
+      rc = wear_effect_error(e, rc, "surface '%s': %s", snaps[i].name, msg);
+      goto out;
+    }
+  }
+  double row[16] = {(double)wear_scene_step_count(scene), (double)nn, (double)nt, target,
                     q.min_dihedral_deg, re, q.max_aspect_ratio, vol_old, vol_new,
-                    rep.feature_length_in, rep.feature_length_out, (double)nsnapped, max_snap};
+                    rep.feature_length_in, rep.feature_length_out, (double)nsnapped, max_snap,
+                    conserve ? cr.volume_start : vol_new, cr.max_offset, (double)nsnaps};
   rc = wear_scene_series_append(scene, wear_effect_string(e, "series"),
                                 "step[1],nodes[1],tets[1],target_edge[m],min_dihedral[deg],"
                                 "max_radius_edge[1],max_aspect[1],volume_before[m^3],"
                                 "volume_after[m^3],feature_length_before[m],"
-                                "feature_length_after[m],snapped_nodes[1],max_snap[m]",
-                                13, row);
+                                "feature_length_after[m],snapped_nodes[1],max_snap[m],"
+                                "volume_meshed[m^3],volume_offset[m],surfaces_carried[1]",
+                                16, row);
   wear_effect_log(e, WEAR_LOG_INFO,
                   "remeshed: %lld nodes, %lld tets, min dihedral %.1f deg, max radius-edge "
-                  "%.2f, volume %.6g -> %.6g m^3, %lld nodes snapped (max %.3g m)",
+                  "%.2f, volume %.6g -> %.6g m^3 (meshed %.6g, offset %.3g m), %lld nodes "
+                  "snapped (max %.3g m), %d surfaces carried",
                   (long long)nn, (long long)nt, q.min_dihedral_deg, re, vol_old, vol_new,
-                  (long long)nsnapped, max_snap);
+                  conserve ? cr.volume_start : vol_new, cr.max_offset, (long long)nsnapped,
+                  max_snap, nsnaps);
 out:
   remesh_surf_free(&surf);
   remesh_surf_free(&rs);
@@ -486,6 +569,7 @@ out:
   wear_mesh_destroy(&nm);
   if (fc)
     free_copies(fc, nfc);
+  remesh_snaps_free(snaps, nsnaps);
   return rc;
 }
 

@@ -83,6 +83,26 @@ int cgal_tetrahedralise(const RemeshSurf *in, const RemeshVolOptions *opt, int64
                         double **xyz, int64_t *ntets, int64_t **tets, RemeshSurf *boundary,
                         char *msg, size_t msglen);
 
+/* ---- conserve.c: plain C, the volume-conserving normal offset after a remesh ------------- */
+typedef struct RemeshConserveReport {
+  double volume_old, volume_new; /* enclosed by the old surface / by the corrected new one, m^3 */
+  double volume_start;           /* enclosed by the new surface before the correction, m^3 */
+  double max_offset;             /* the largest region offset (signed, outward +), m */
+  int worst_region;              /* its region id, -1 if none */
+  double free_area;              /* area of the triangles with a free node, m^2 */
+  double uncorrected;            /* largest volume change of a region without free nodes, m^3 */
+  int64_t nfree;                 /* free nodes moved */
+  int iterations;                /* Newton steps taken */
+} RemeshConserveReport;
+
+/* Move the free nodes of the new surface (tris index xyz, nnodes entries; only nodes used by
+ * tris move) along their normals, one offset per region, so that each region encloses the
+ * volume it enclosed in old (see conserve.c).  Free: every triangle at the node in one region,
+ * no edge at it sharper than feature_angle_deg.  Status REMESH_OK or REMESH_ERR_MEMORY. */
+int remesh_conserve_volume(const RemeshSurf *old, int64_t nnodes, double *xyz, int64_t nt,
+                           const int64_t *tris, const int32_t *region, double feature_angle_deg,
+                           RemeshConserveReport *rep);
+
 /* ---- transfer.c: plain C, an AABB tree over the old tets ---------------------------------- */
 typedef struct RemeshLocator RemeshLocator;
 

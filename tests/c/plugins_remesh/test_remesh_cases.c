@@ -110,8 +110,8 @@ int main(void) {
     const double *rows = NULL;
     const char *cols = NULL;
     CHECK_OK(ctx, wear_scene_series(s, "remesh", &nrows, &ncols, &rows, &cols));
-    CHECK(nrows == 2 && ncols == 13);
-    if (nrows == 2 && ncols == 13) {
+    CHECK(nrows == 2 && ncols == 16);
+    if (nrows == 2 && ncols == 16) {
       double snapped = rows[ncols + 11], max_snap = rows[ncols + 12];
       double err = test_node_error(s, "f", linear);
       printf("second remesh: %g nodes snapped, at most %.3g m; max error %.3g\n", snapped,
@@ -140,9 +140,20 @@ int main(void) {
     CHECK_OK(ctx, wear_mesh_quality(wear_scene_mesh(s), &q));
     CHECK(q.ninverted == 0 && q.ndegenerate == 0 && q.min_dihedral_deg > 2.0);
     double err = test_node_error(s, "f", linear);
-    printf("cylinder twice: rims %.3e, min dihedral %.2f deg, linear field error %.3g\n",
-           e2 / e0 - 1, q.min_dihedral_deg, err);
-    CHECK(err < 1e-9);
+    int64_t nrows = 0;
+    int ncols = 0;
+    const double *rows = NULL;
+    const char *cols = NULL;
+    CHECK_OK(ctx, wear_scene_series(s, "remesh", &nrows, &ncols, &rows, &cols));
+    double max_snap = nrows == 2 && ncols == 16 ? rows[ncols + 12] : INFINITY;
+    printf("cylinder twice: rims %.3e, min dihedral %.2f deg, linear field error %.3g, max snap "
+           "%.3g m\n", e2 / e0 - 1, q.min_dihedral_deg, err, max_snap);
+    /* the volume-conserving offset of the first remesh put the side's nodes up to the offset
+     * (< 0.12 mm) outside the second mesh's input: those are snapped, so the error is at most
+     * |grad f| times the snap distance */
+    CHECK(max_snap < 1.2e-4);
+    CHECK(err <= sqrt(149.0) * max_snap * (1 + 1e-9) + 1e-12);
+    CHECK_CLOSE(rows[ncols + 8] / rows[7], 1, 1e-9, "volume kept through two remeshes");
     wear_scene_destroy(&s);
   }
   wear_ctx_destroy(&ctx);

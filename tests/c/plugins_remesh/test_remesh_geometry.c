@@ -1,9 +1,9 @@
 /* Geometry kept by a remesh without wear: for a box (planar faces, as most of a chisel) the
  * volume and every region's area to 0.1 % and the sharp edges to 0.5 % in total length; for a
- * faceted cylinder the rims (kept node by node: corner_angle) and the flat ends to the same
- * bounds, while the curved side loses volume where the new facets cut across the old ridges (a
- * documented limit, bounded here); element quality after remeshing with the floor the plugin
- * holds. */
+ * faceted cylinder the same bounds: rims kept node by node (corner_angle), the volume the new
+ * facets lose across the old ridges of the curved side restored by the per-region normal
+ * offset (conserve_volume), whose size is bounded by the chord sag; element quality after
+ * remeshing with the floor the plugin holds. */
 #include "remesh_test.h"
 
 static const char *box_regions[6] = {"xmin", "xmax", "ymin", "ymax", "zmin", "zmax"};
@@ -21,8 +21,8 @@ static void check_quality(WearCtx *ctx, WearScene *s, const char *what) {
   const double *row = NULL;
   const char *cols = NULL;
   CHECK_OK(ctx, wear_scene_series(s, "remesh", &nrows, &ncols, &row, &cols));
-  CHECK(nrows == 1 && ncols == 13);
-  if (nrows < 1 || ncols != 13)
+  CHECK(nrows == 1 && ncols == 16);
+  if (nrows < 1 || ncols != 16)
     return;
   printf("%s quality: %lld tets, min dihedral %.2f deg, max dihedral %.2f deg, max radius-edge "
          "%.3f, max aspect %.2f, mean aspect %.3f, inverted %lld, degenerate %lld\n",
@@ -79,7 +79,10 @@ int main(void) {
     const char *names[3] = {"side", "bottom", "top"};
     for (int r = 0; r < 3; r++)
       a0[r] = test_region_area(m, names[r]);
-    WearScene *s = test_scene(ctx, &m, 0.003, NULL); /* rim segments 2.6 mm */
+    WearEffect *eff = NULL;
+    WearScene *s = test_scene(ctx, &m, 0.003, &eff); /* rim segments 2.6 mm */
+    if (getenv("REMESH_FACET_DISTANCE")) /* for the study in docs/remesh.md */
+      wear_effect_set_real(eff, "facet_distance", atof(getenv("REMESH_FACET_DISTANCE")));
     CHECK_OK(ctx, wear_scene_setup(s));
     CHECK_OK(ctx, wear_scene_step(s));
     WearMesh *nm = wear_scene_mesh(s);
@@ -87,17 +90,30 @@ int main(void) {
     CHECK_OK(ctx, wear_mesh_volume(nm, &v1));
     printf("cylinder: volume %.9g -> %.9g (rel %.2e); rim length %.9g -> %.9g (rel %.2e)\n", v0,
            v1, v1 / v0 - 1, e0, e1, e1 / e0 - 1);
-    /* chords across the 24 side ridges (15 deg each) at a 3 mm target on a 10 mm radius: the
-     * sag c^2 / (8 R) is ~1 % of the radius, ~2 % of the volume */
-    CHECK(v1 < v0 * (1 + 1e-9) && v1 > 0.975 * v0);
+    /* without the correction, the chords across the 24 side ridges (15 deg each) at a 3 mm
+     * target on a 10 mm radius lose ~2 % of the volume (sag c^2 / (8 R) ~ 1 % of the radius);
+     * the per-region normal offset restores it: 0.1 % is the issue's bound, the Newton solve
+     * reaches round-off */
+    CHECK_CLOSE(v1 / v0, 1, 1e-3, "volume kept to 0.1 % (conserve_volume)");
     CHECK_CLOSE(e1 / e0, 1, 5e-3, "rims kept to 0.5 % in length");
+    const double *row = NULL;
+    const char *cols = NULL;
+    int64_t nrows = 0;
+    int ncols = 0;
+    CHECK_OK(ctx, wear_scene_series(s, "remesh", &nrows, &ncols, &row, &cols));
+    if (nrows == 1 && ncols == 16) {
+      double sag = 0.003 * 0.003 / (8 * 0.01);
+      printf("  meshed volume rel %.2e, offset %.3g m (sag of a 3 mm chord %.3g m)\n",
+             row[13] / v0 - 1, row[14], sag);
+      /* the offset is the mean chord deficit, never more than the sag of a target-long chord
+       * (the shape changes by less than the faceting error it corrects) */
+      CHECK(row[14] > 0 && row[14] < sag);
+      CHECK(row[13] < v0); /* before the correction the chords had lost volume */
+    }
     for (int r = 0; r < 3; r++) {
       double a1 = test_region_area(nm, names[r]);
       printf("  area %s %.9g -> %.9g (rel %.2e)\n", names[r], a0[r], a1, a1 / a0[r] - 1);
-      if (r > 0)
-        CHECK_CLOSE(a1 / a0[r], 1, 1e-3, "flat ends inside exact rims kept to 0.1 %");
-      else
-        CHECK(a1 < a0[r] * (1 + 1e-9) && a1 > 0.98 * a0[r]); /* chords of the side */
+      CHECK_CLOSE(a1 / a0[r], 1, 1e-3, "region area kept to 0.1 %");
     }
     check_quality(ctx, s, "cylinder");
     wear_scene_destroy(&s);
