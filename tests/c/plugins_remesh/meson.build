@@ -4,6 +4,7 @@ remesh_tests = {
   'transfer': 'test_remesh_transfer.c',
   'geometry': 'test_remesh_geometry.c',
   'cases': 'test_remesh_cases.c',
+  'wear_loop': 'test_remesh_wear_loop.c',
 }
 foreach name, src : remesh_tests
   if not fs.exists(src)
@@ -11,5 +12,6 @@ foreach name, src : remesh_tests
   endif
   exe = executable('test_remesh_' + name, src, dependencies: [wear_dep, m_dep])
   test('remesh_' + name, exe, env: test_env, suite: 'plugins', timeout: 60,
-    depends: [wear_plugin_remesh])
+    depends: known_plugins.get('archard', '') == 'built' ? [wear_plugin_remesh, wear_plugin_archard]
+                                                       : [wear_plugin_remesh])
 endforeach
