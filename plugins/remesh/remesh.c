@@ -504,11 +504,10 @@ static int remesh_step(WearEffect *e, void *state, WearScene *scene, double *adv
                               wear_mesh_nodes_per_tet(nm), wear_mesh_tets(nm));
   if (q.ninverted > 0 || q.ndegenerate > 0) {
     rc = wear_effect_error(e, WEAR_ERR_MESH,
-                           "the new mesh has %lld inverted and %lld degenerate tets%s",
-                           (long long)q.ninverted, (long long)q.ndegenerate,
-                           conserve ? " after the volume-conserving offset (set "
-                                      "conserve_volume = false or lower target_edge)"
-                                    : "");
+                           "the new mesh has %lld inverted and %lld degenerate tets (volume "
+                           "offset %.3g m): lower target_edge to the thinnest wall or shortest "
+                           "feature; the scene mesh is unchanged",
+                           (long long)q.ninverted, (long long)q.ndegenerate, cr.max_offset);
     goto out;
   }
   /* the scene surfaces that are the old mesh's boundary follow it */

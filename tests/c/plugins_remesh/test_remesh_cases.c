@@ -156,6 +156,41 @@ int main(void) {
     CHECK_CLOSE(rows[ncols + 8] / rows[7], 1, 1e-9, "volume kept through two remeshes");
     wear_scene_destroy(&s);
   }
+  /* 6. feature edges shorter than the target (a plate 12 x 12 x 1 mm, target 3 mm): the 4
+   * edges 1 mm long are below the target and Mesh_3 protects them with smaller balls; volume
+   * and edge length held to the issue's bounds, quality floor held */
+  {
+    WearMesh *m = test_box(ctx, 0.012, 0.012, 0.001, 4, 4, 1);
+    double v0, e0 = test_region_edge_length(m);
+    wear_mesh_volume(m, &v0);
+    WearScene *s = test_scene(ctx, &m, 0.003, NULL);
+    CHECK_OK(ctx, wear_scene_setup(s));
+    CHECK_OK(ctx, wear_scene_step(s));
+    WearMesh *nm = wear_scene_mesh(s);
+    double v1, e1 = test_region_edge_length(nm);
+    WearMeshQuality q;
+    CHECK_OK(ctx, wear_mesh_volume(nm, &v1));
+    CHECK_OK(ctx, wear_mesh_quality(nm, &q));
+    printf("plate 1 mm (target 3 mm): %lld tets, volume rel %.2e, edges rel %.2e, min dihedral "
+           "%.2f deg\n", (long long)q.ntets, v1 / v0 - 1, e1 / e0 - 1, q.min_dihedral_deg);
+    CHECK_CLOSE(v1 / v0, 1, 1e-3, "volume kept to 0.1 %");
+    CHECK_CLOSE(e1 / e0, 1, 5e-3, "sharp edges kept to 0.5 %");
+    CHECK(q.ninverted == 0 && q.ndegenerate == 0 && q.min_dihedral_deg > 5.0);
+    wear_scene_destroy(&s);
+  }
+  /* 7. a wall worn almost through (6 x 6 x 0.3 mm, a tenth of the 3 mm target): Mesh_3 leaves
+   * a degenerate tet between the close protected edges; the remesh stops with a message that
+   * says what to do, and the scene mesh is left as it was */
+  {
+    WearMesh *m = test_box(ctx, 0.006, 0.006, 0.0003, 4, 4, 1);
+    uint64_t gen = wear_mesh_generation(m);
+    WearScene *s = test_scene(ctx, &m, 0.003, NULL);
+    CHECK_OK(ctx, wear_scene_setup(s));
+    CHECK_FAILS(ctx, wear_scene_step(s), WEAR_ERR_MESH, "lower target_edge to the thinnest wall");
+    printf("thin wall: %s\n", wear_ctx_last_error(ctx));
+    CHECK(wear_mesh_generation(wear_scene_mesh(s)) == gen);
+    wear_scene_destroy(&s);
+  }
   wear_ctx_destroy(&ctx);
   CHECK_DONE();
 }
