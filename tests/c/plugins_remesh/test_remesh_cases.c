@@ -110,8 +110,8 @@ int main(void) {
     const double *rows = NULL;
     const char *cols = NULL;
     CHECK_OK(ctx, wear_scene_series(s, "remesh", &nrows, &ncols, &rows, &cols));
-    CHECK(nrows == 2 && ncols == 13);
-    if (nrows == 2 && ncols == 13) {
+    CHECK(nrows == 2 && ncols == 16);
+    if (nrows == 2 && ncols == 16) {
       double snapped = rows[ncols + 11], max_snap = rows[ncols + 12];
       double err = test_node_error(s, "f", linear);
       printf("second remesh: %g nodes snapped, at most %.3g m; max error %.3g\n", snapped,
@@ -140,9 +140,55 @@ int main(void) {
     CHECK_OK(ctx, wear_mesh_quality(wear_scene_mesh(s), &q));
     CHECK(q.ninverted == 0 && q.ndegenerate == 0 && q.min_dihedral_deg > 2.0);
     double err = test_node_error(s, "f", linear);
-    printf("cylinder twice: rims %.3e, min dihedral %.2f deg, linear field error %.3g\n",
-           e2 / e0 - 1, q.min_dihedral_deg, err);
-    CHECK(err < 1e-9);
+    int64_t nrows = 0;
+    int ncols = 0;
+    const double *rows = NULL;
+    const char *cols = NULL;
+    CHECK_OK(ctx, wear_scene_series(s, "remesh", &nrows, &ncols, &rows, &cols));
+    double max_snap = nrows == 2 && ncols == 16 ? rows[ncols + 12] : INFINITY;
+    printf("cylinder twice: rims %.3e, min dihedral %.2f deg, linear field error %.3g, max snap "
+           "%.3g m\n", e2 / e0 - 1, q.min_dihedral_deg, err, max_snap);
+    /* the volume-conserving offset of the first remesh put the side's nodes up to the offset
+     * (< 0.12 mm) outside the second mesh's input: those are snapped, so the error is at most
+     * |grad f| times the snap distance */
+    CHECK(max_snap < 1.2e-4);
+    CHECK(err <= sqrt(149.0) * max_snap * (1 + 1e-9) + 1e-12);
+    CHECK_CLOSE(rows[ncols + 8] / rows[7], 1, 1e-9, "volume kept through two remeshes");
+    wear_scene_destroy(&s);
+  }
+  /* 6. feature edges shorter than the target (a plate 12 x 12 x 1 mm, target 3 mm): the 4
+   * edges 1 mm long are below the target and Mesh_3 protects them with smaller balls; volume
+   * and edge length held to the issue's bounds, quality floor held */
+  {
+    WearMesh *m = test_box(ctx, 0.012, 0.012, 0.001, 4, 4, 1);
+    double v0, e0 = test_region_edge_length(m);
+    wear_mesh_volume(m, &v0);
+    WearScene *s = test_scene(ctx, &m, 0.003, NULL);
+    CHECK_OK(ctx, wear_scene_setup(s));
+    CHECK_OK(ctx, wear_scene_step(s));
+    WearMesh *nm = wear_scene_mesh(s);
+    double v1, e1 = test_region_edge_length(nm);
+    WearMeshQuality q;
+    CHECK_OK(ctx, wear_mesh_volume(nm, &v1));
+    CHECK_OK(ctx, wear_mesh_quality(nm, &q));
+    printf("plate 1 mm (target 3 mm): %lld tets, volume rel %.2e, edges rel %.2e, min dihedral "
+           "%.2f deg\n", (long long)q.ntets, v1 / v0 - 1, e1 / e0 - 1, q.min_dihedral_deg);
+    CHECK_CLOSE(v1 / v0, 1, 1e-3, "volume kept to 0.1 %");
+    CHECK_CLOSE(e1 / e0, 1, 5e-3, "sharp edges kept to 0.5 %");
+    CHECK(q.ninverted == 0 && q.ndegenerate == 0 && q.min_dihedral_deg > 5.0);
+    wear_scene_destroy(&s);
+  }
+  /* 7. a wall worn almost through (6 x 6 x 0.3 mm, a tenth of the 3 mm target): Mesh_3 leaves
+   * a degenerate tet between the close protected edges; the remesh stops with a message that
+   * says what to do, and the scene mesh is left as it was */
+  {
+    WearMesh *m = test_box(ctx, 0.006, 0.006, 0.0003, 4, 4, 1);
+    uint64_t gen = wear_mesh_generation(m);
+    WearScene *s = test_scene(ctx, &m, 0.003, NULL);
+    CHECK_OK(ctx, wear_scene_setup(s));
+    CHECK_FAILS(ctx, wear_scene_step(s), WEAR_ERR_MESH, "lower target_edge to the thinnest wall");
+    printf("thin wall: %s\n", wear_ctx_last_error(ctx));
+    CHECK(wear_mesh_generation(wear_scene_mesh(s)) == gen);
     wear_scene_destroy(&s);
   }
   wear_ctx_destroy(&ctx);
