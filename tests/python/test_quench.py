@@ -192,5 +192,8 @@ def test_jominy_hardness_is_maynier_of_its_fields(jominy):
 def test_jominy_refuses_bad_input():
     with pytest.raises(ValueError, match="0-100 mm"):
         quench.jominy(distances_mm=(1.5, 120))
-    with pytest.raises(pywear.RangeError):  # an option reaches the plugin's table (fast: setup)
-        quench.jominy(h_scale=-1.0)
+    try:  # an option reaches the plugin's table (fast: setup)
+        with pytest.raises(pywear.RangeError):
+            quench.jominy(h_scale=-1.0)
+    except pywear.NotBuiltError as exc:  # a build without the plugin: nothing to validate
+        pytest.skip(f"quench plugin not built: {exc}")
