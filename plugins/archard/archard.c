@@ -74,6 +74,10 @@ static const WearParamSpec params[] = {
    "steel density for the removed mass"},
   {"sections", WEAR_PARAM_STRING, "", 0, "", 0, 0, 0, 0, NULL,
    "planes where thickness and width are measured: 'x=0.01, x=0.05' (m), at most 8"},
+  {"profile", WEAR_PARAM_STRING, "", 0, "", 0, 0, 0, 0, NULL,
+   "plane of a cross-section, 'y=0.005' (m): its worn profile (the cut segments in the "
+   "width_axis/thickness_axis coordinates) is recorded every outer step in the series "
+   "'<series>.profile' (empty: none)"},
   {"width_axis", WEAR_PARAM_STRING, "", 0, "y", 0, 0, 0, 0, "x|y|z", "axis of the width"},
   {"thickness_axis", WEAR_PARAM_STRING, "", 0, "z", 0, 0, 0, 0, "x|y|z",
    "axis of the thickness"},
@@ -115,7 +119,11 @@ typedef struct Archard {
   double *mesh_new;
   int nsec, sec_axis[ARCHARD_MAX_SECTIONS], width_axis, thick_axis;
   double sec_value[ARCHARD_MAX_SECTIONS];
+  int prof_axis; /* -1: no profile */
+  double prof_value;
   char series[WEAR_NAME_MAX];
+  char prof_series[WEAR_NAME_MAX + 16];
+  char prof_columns[128];
   char columns[1024];
 } Archard;
 
@@ -407,7 +415,25 @@ static int parse_sections(WearEffect *e, Archard *a) {
     a->sec_axis[a->nsec] = tok[0] - 'x';
     a->sec_value[a->nsec++] = v;
   }
-  if (a->nsec && (a->width_axis == a->thick_axis))
+  a->prof_axis = -1;
+  snprintf(buf, sizeof buf, "%s", wear_effect_string(e, "profile"));
+  trim(buf);
+  if (*buf) {
+    char *end = NULL;
+    double v = 0;
+    int ok = (buf[0] == 'x' || buf[0] == 'y' || buf[0] == 'z') && buf[1] == '=';
+    if (ok) {
+      v = strtod(buf + 2, &end);
+      ok = end != buf + 2 && *end == '\0' && isfinite(v);
+    }
+    if (!ok)
+      return wear_effect_error(e, WEAR_ERR_FORMAT,
+                               "profile: '%s' is not one 'axis=value' plane (e.g. 'y=0.005', m)",
+                               buf);
+    a->prof_axis = buf[0] - 'x';
+    a->prof_value = v;
+  }
+  if ((a->nsec || a->prof_axis >= 0) && (a->width_axis == a->thick_axis))
     return wear_effect_error(e, WEAR_ERR_ARGUMENT,
                              "width_axis and thickness_axis are both '%c': they must differ",
                              'x' + a->width_axis);
@@ -419,6 +445,9 @@ static int parse_sections(WearEffect *e, Archard *a) {
     n += snprintf(a->columns + n, sizeof a->columns - (size_t)n,
                   ",%c=%g.width[m],%c=%g.thickness[m]", 'x' + a->sec_axis[k], a->sec_value[k],
                   'x' + a->sec_axis[k], a->sec_value[k]);
+  snprintf(a->prof_columns, sizeof a->prof_columns,
+           "distance[m],segment[1],%c0[m],%c0[m],%c1[m],%c1[m]", 'x' + a->width_axis,
+           'x' + a->thick_axis, 'x' + a->width_axis, 'x' + a->thick_axis);
   return WEAR_OK;
 }
 
@@ -513,6 +542,7 @@ static int archard_setup(WearEffect *e, void *state, WearScene *scene) {
   snprintf(a->series, sizeof a->series, "%s",
            wear_effect_string(e, "series")[0] ? wear_effect_string(e, "series")
                                               : wear_effect_name(e));
+  snprintf(a->prof_series, sizeof a->prof_series, "%s.profile", a->series);
   WearField *f;
   rc = wear_scene_add_field(scene, "wear_depth", "m", WEAR_LOC_SURFACE, 1,
                             wear_surface_name(a->surf), &f);
@@ -763,7 +793,27 @@ static int append_row(WearEffect *e, Archard *a, WearScene *scene, double ds, in
                     &row[n], &row[n + 1]);
     n += 2;
   }
-  return wear_scene_series_append(scene, a->series, a->columns, n, row);
+  int rc = wear_scene_series_append(scene, a->series, a->columns, n, row);
+  if (rc || a->prof_axis < 0)
+    return rc;
+  /* the profile: one row per cut segment, all at this distance */
+  int64_t nseg = archard_profile(&a->g, a->prof_axis, a->prof_value, a->width_axis,
+                                 a->thick_axis, NULL, 0);
+  double *seg = malloc((size_t)(nseg > 0 ? nseg : 1) * 4 * sizeof *seg);
+  if (!seg)
+    return wear_effect_error(e, WEAR_ERR_MEMORY, "no memory for %lld profile segments",
+                             (long long)nseg);
+  archard_profile(&a->g, a->prof_axis, a->prof_value, a->width_axis, a->thick_axis, seg, nseg);
+  for (int64_t k = 0; k < nseg && !rc; k++) {
+    double prow[6] = {a->p.s, (double)k, seg[4 * k], seg[4 * k + 1], seg[4 * k + 2],
+                      seg[4 * k + 3]};
+    rc = wear_scene_series_append(scene, a->prof_series, a->prof_columns, 6, prow);
+  }
+  free(seg);
+  if (!rc && nseg == 0)
+    wear_effect_log(e, WEAR_LOG_WARNING, "profile %c=%g misses the surface at s = %g m",
+                    'x' + a->prof_axis, a->prof_value, a->p.s);
+  return rc;
 }
 
 static int archard_step(WearEffect *e, void *state, WearScene *scene, double *advance) {

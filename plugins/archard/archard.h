@@ -143,4 +143,9 @@ double archard_swept_volume(int64_t nt, const int64_t *tris, const double *x_old
 int64_t archard_section(const ArchardGeom *g, int axis, double value, int a, int b,
                         double *extent_a, double *extent_b);
 
+/* The cut segments of the same plane as (a0, b0, a1, b1) in seg (4 per segment, at most cap
+ * written; seg may be NULL).  Returns the number of segments (may exceed cap). */
+int64_t archard_profile(const ArchardGeom *g, int axis, double value, int a, int b,
+                        double *seg, int64_t cap);
+
 #endif

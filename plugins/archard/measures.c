@@ -1,5 +1,5 @@
 /* Measures of the worn tool: the volume between two shapes, thickness and width at a
- * section. */
+ * section, the profile of a cross-section. */
 #include <math.h>
 #include <stddef.h>
 
@@ -67,5 +67,55 @@ int64_t archard_section(const ArchardGeom *g, int axis, double value, int a, int
   }
   *extent_a = nseg ? hi_a - lo_a : 0;
   *extent_b = nseg ? hi_b - lo_b : 0;
+  return nseg;
+}
+
+int64_t archard_profile(const ArchardGeom *g, int axis, double value, int a, int b,
+                        double *seg, int64_t cap) {
+  int64_t nseg = 0;
+  for (int64_t t = 0; t < g->nt; t++) {
+    const int64_t *v = g->tris + 3 * t;
+    /* An edge lying in the plane is shared by a triangle on each side: only the one whose
+     * third corner is on the + side reports it, so each piece of the profile comes once. */
+    int on = 0;
+    double off = 0;
+    for (int k = 0; k < 3; k++) {
+      double d = g->xyz[3 * v[k] + axis] - value;
+      if (d == 0)
+        on++;
+      else
+        off = d;
+    }
+    if (on == 2 && off < 0)
+      continue;
+    double pts[3][2];
+    int npts = 0;
+    for (int k = 0; k < 3 && npts < 3; k++) {
+      const double *p = g->xyz + 3 * v[k], *q = g->xyz + 3 * v[(k + 1) % 3];
+      double dp = p[axis] - value, dq = q[axis] - value;
+      /* the same crossing rule as archard_section, so the two measures agree */
+      if ((dp < 0 && dq < 0) || (dp > 0 && dq > 0) || (dp == 0 && dq == 0))
+        continue;
+      double s = dp / (dp - dq);
+      pts[npts][0] = p[a] + s * (q[a] - p[a]);
+      pts[npts][1] = p[b] + s * (q[b] - p[b]);
+      npts++;
+    }
+    if (npts < 2)
+      continue;
+    /* a corner on the plane is found by both its edges: take the two distinct points */
+    int j = 1;
+    if (npts == 3 && pts[1][0] == pts[0][0] && pts[1][1] == pts[0][1])
+      j = 2;
+    if (pts[j][0] == pts[0][0] && pts[j][1] == pts[0][1])
+      continue; /* the plane only touches a corner */
+    if (seg && nseg < cap) {
+      seg[4 * nseg + 0] = pts[0][0];
+      seg[4 * nseg + 1] = pts[0][1];
+      seg[4 * nseg + 2] = pts[j][0];
+      seg[4 * nseg + 3] = pts[j][1];
+    }
+    nseg++;
+  }
   return nseg;
 }

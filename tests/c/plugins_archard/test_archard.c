@@ -155,6 +155,41 @@ static int64_t series_rows(WearScene *s, const char *name) {
 
 static const double K = 2.8e-3, H_HV = 360, P0 = 1e5;
 
+/* The profile at x = 5 mm of the block worn by h, recorded at every outer step: at the end a
+ * closed rectangle 10 mm wide (y) and 5 mm - h thick (z).  The plane runs through mesh nodes,
+ * so in-plane edges must come once.  Perimeter and the top segments' height are exact (flat
+ * faces, uniform recession): round-off tolerances. */
+static void check_block_profile(WearScene *s, double h) {
+  int64_t nrows, nmain = series_rows(s, "archard");
+  int ncols;
+  const double *d;
+  const char *cols;
+  CHECK_OK(NULL, wear_scene_series(s, "archard.profile", &nrows, &ncols, &d, &cols));
+  CHECK(ncols == 6 && !strcmp(cols, "distance[m],segment[1],y0[m],z0[m],y1[m],z1[m]"));
+  double s_end = d[(nrows - 1) * 6], per1 = 0, top_worst = 0;
+  int64_t nseg1 = 0, ntop = 0, ndist = 0;
+  for (int64_t r = 0; r < nrows; r++) {
+    const double *row = d + 6 * r;
+    if (r == 0 || row[0] != row[-6])
+      ndist++;
+    if (row[0] != s_end)
+      continue;
+    per1 += hypot(row[4] - row[2], row[5] - row[3]);
+    nseg1++;
+    if (row[3] > 0.004 && row[5] > 0.004) { /* a top segment */
+      top_worst = fmax(top_worst, fmax(fabs(row[3] - (0.005 - h)), fabs(row[5] - (0.005 - h))));
+      ntop++;
+    }
+  }
+  printf("  profile x=0.005: %lld distances (archard rows %lld), %lld segments at s = %g m, "
+         "perimeter %.9g m, top off by %.3g m\n", (long long)ndist, (long long)nmain,
+         (long long)nseg1, s_end, per1, top_worst);
+  CHECK(ndist == nmain && nseg1 > 0 && ntop > 0);
+  CHECK_CLOSE(s_end, 5000, 1e-9, "the last profile is at the target distance");
+  CHECK_CLOSE(per1, 2 * (0.01 + 0.005 - h), 1e-12, "profile perimeter after wear");
+  CHECK(top_worst < 1e-12);
+}
+
 /* (1) a block under uniform pressure recedes by (K/H) p s; the free surface and the mesh
  * surface (mesh nodes move too, mesh volume drops by the worn volume). */
 static void test_block(int from_mesh) {
@@ -169,6 +204,7 @@ static void test_block(int from_mesh) {
   CHECK_OK(c.ctx, wear_effect_set_real(c.e, "target_distance", 5000));
   CHECK_OK(c.ctx, wear_effect_set_real(c.e, "max_step", 1000));
   CHECK_OK(c.ctx, wear_effect_set_string(c.e, "sections", "x=0.005"));
+  CHECK_OK(c.ctx, wear_effect_set_string(c.e, "profile", "x=0.005"));
   CHECK_OK(c.ctx, wear_scene_setup(c.scene));
   double v0 = closed_volume(c.surf), mv0 = 0, mv1 = 0;
   if (from_mesh)
@@ -200,6 +236,7 @@ static void test_block(int from_mesh) {
               "section thickness");
   CHECK_CLOSE(series_last(c.scene, "archard", "x=0.005.width"), 0.01, 1e-12, "section width");
   CHECK_CLOSE(series_last(c.scene, "archard", "mass"), 7850 * vgeom, 1e-15, "mass");
+  check_block_profile(c.scene, h);
   if (from_mesh) {
     CHECK_OK(c.ctx, wear_mesh_volume(wear_scene_mesh(c.scene), &mv1));
     printf("  mesh volume change %.6g m^3\n", mv0 - mv1);
