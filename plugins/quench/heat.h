@@ -137,4 +137,7 @@ int q_solver_set_euler(QSolver *s, double dt, char *err, int errlen);
 /* The solver's current y and yp (after create: the consistent initial values). */
 void q_solver_current(QSolver *s, double *y, double *yp);
 void q_solver_stats(QSolver *s, long *nsteps, long *nres, long *nsetups, long *nfails);
+/* Over the whole run (IDA's own counters restart at every restart): steps, factorisations
+ * (linear-solver setups) and restarts. */
+void q_solver_totals(QSolver *s, long *nsteps, long *nsetups, long *nrestarts);
 #endif

@@ -34,6 +34,7 @@ struct QSolver {
   double rtol;
   N_Vector yold, F, dy;  /* backward Euler work */
   long be_steps, be_setups, be_res;
+  long done_steps, done_setups, restarts; /* IDA's counters before its last restart */
   char msg[512]; /* last SUNDIALS error message */
 };
 
@@ -174,6 +175,11 @@ int q_solver_reinit(QSolver *s, double t, const double *y, const double *yp, dou
    * ordering and pivots are computed afresh at the first setup: the state after such a
    * restart is a function of (t, y, y', h0) alone, so a run restored from a checkpoint repeats
    * the straight run bit for bit. */
+  long ns, nr, nj, ne;
+  q_solver_stats(s, &ns, &nr, &nj, &ne); /* IDAReInit zeroes them */
+  s->done_steps += ns;
+  s->done_setups += nj;
+  s->restarts++;
   int flag = IDAReInit(s->mem, t, s->y, s->yp);
   if (flag >= 0)
     flag = IDASetInitStep(s->mem, h0 > 0 ? h0 : 0.0);
@@ -311,4 +317,12 @@ void q_solver_stats(QSolver *s, long *nsteps, long *nres, long *nsetups, long *n
   *nres = b;
   *nsetups = c;
   *nfails = d;
+}
+
+void q_solver_totals(QSolver *s, long *nsteps, long *nsetups, long *nrestarts) {
+  long ns, nr, nj, ne;
+  q_solver_stats(s, &ns, &nr, &nj, &ne);
+  *nsteps = s->euler_dt > 0 ? ns : s->done_steps + ns;
+  *nsetups = s->euler_dt > 0 ? nj : s->done_setups + nj;
+  *nrestarts = s->restarts;
 }

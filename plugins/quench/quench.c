@@ -891,10 +891,13 @@ static int quench_step(WearEffect *e, void *state, WearScene *scene, double *adv
   {
     long ns, nf, nj, ne;
     q_solver_stats(s->solver, &ns, &nf, &nj, &ne);
+    long ts, tj, tr;
+    q_solver_totals(s->solver, &ts, &tj, &tr);
     wear_effect_log(e, WEAR_LOG_DEBUG,
                     "t = %g s: %d pass(es), latent mismatch %.2e K; IDA since the last restart "
-                    "%ld steps, %ld residuals, %ld factorisations, %ld error-test failures",
-                    t1, pass + 1, mismatch, ns, nf, nj, ne);
+                    "%ld steps, %ld residuals, %ld factorisations, %ld error-test failures; "
+                    "run so far: %ld passes, %ld restarts, %ld IDA steps, %ld factorisations",
+                    t1, pass + 1, mismatch, ns, nf, nj, ne, s->passes, tr, ts, tj);
   }
   double e1 = 0, ql = 0, qp = 0, qd = 0;
   for (int64_t i = 0; i < nn; i++) {
