@@ -409,6 +409,16 @@ static void test_hardness_refused(void) {
   CHECK_OK(c.ctx, wear_effect_set_string(c.e, "law", "archard_hardness"));
   CHECK_FAILS(c.ctx, wear_scene_setup(c.scene), WEAR_ERR_ARGUMENT, "needs the steel hardness");
   free_case(&c);
+
+  /* a profile that is not one 'axis=value' plane is refused at setup, naming it and the unit */
+  make_case(&c, 0.005, n, 0);
+  prescribe_top(&c, P0, 0, 1.0, 1e-3);
+  CHECK_OK(c.ctx, wear_effect_set_string(c.e, "profile", "x=0.005, y=0.002"));
+  CHECK_OK(c.ctx, wear_effect_set_real(c.e, "window_distance", 1.0));
+  CHECK_FAILS(c.ctx, wear_scene_setup(c.scene), WEAR_ERR_FORMAT, "profile: 'x=0.005, y=0.002'");
+  printf("two profile planes: %s\n", wear_ctx_last_error(c.ctx));
+  CHECK(strstr(wear_ctx_last_error(c.ctx), "m)") != NULL);
+  free_case(&c);
 }
 
 /* (4c) a 1-step and a 20-step path to 5 km agree. */
