@@ -616,6 +616,19 @@ WearEffect *wear_scene_effect_at(WearScene *s, int i) {
   return s && i >= 0 && i < s->neffects ? s->effects[i] : NULL;
 }
 
+int wear_scene_clock(WearScene *s, int kind, double *value) {
+  double v = 0; /* clocks never run backwards from 0 (the core refuses a negative advance) */
+  int found = 0;
+  for (int i = 0; i < wear_scene_effect_count(s); i++)
+    if (wear_effect_clock_kind(s->effects[i]) == kind) {
+      v = fmax(v, wear_effect_clock(s->effects[i]));
+      found = 1;
+    }
+  if (value)
+    *value = v;
+  return found;
+}
+
 int wear_scene_effect(WearScene *scene, const char *instance, WearEffect **out) {
   if (!scene || !out)
     return WEAR_ERR_ARGUMENT;

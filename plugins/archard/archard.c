@@ -640,12 +640,8 @@ static int tri_hardness(WearEffect *e, Archard *a, WearScene *scene) {
 }
 
 static double time_clock(WearScene *scene) {
-  double t = 0;
-  for (int i = 0; i < wear_scene_effect_count(scene); i++) {
-    WearEffect *o = wear_scene_effect_at(scene, i);
-    if (wear_effect_clock_kind(o) == WEAR_CLOCK_TIME)
-      t = fmax(t, wear_effect_clock(o));
-  }
+  double t;
+  wear_scene_clock(scene, WEAR_CLOCK_TIME, &t);
   return t;
 }
 

@@ -605,12 +605,8 @@ static int assemble(WearEffect *e, ElasticState *s) {
 /* The scene's time: the furthest clock of its time effects (what the DEM has simulated), at
  * which a rotating surface's forces are turned back into its reference frame. */
 static double scene_time(WearScene *scene) {
-  double t = 0;
-  for (int i = 0; i < wear_scene_effect_count(scene); i++) {
-    WearEffect *o = wear_scene_effect_at(scene, i);
-    if (wear_effect_clock_kind(o) == WEAR_CLOCK_TIME)
-      t = fmax(t, wear_effect_clock(o));
-  }
+  double t;
+  wear_scene_clock(scene, WEAR_CLOCK_TIME, &t);
   return t;
 }
 

@@ -26,14 +26,9 @@ static int probe_step(WearEffect *e, void *state, WearScene *scene, double *adva
   names[sizeof names - 1] = '\0';
   double row[3 + 3 * PROBE_MAX_FIELDS];
   char columns[2048] = "step,time[s],distance[m]";
-  double time = 0, distance = 0;
-  for (int i = 0; i < wear_scene_effect_count(scene); i++) {
-    WearEffect *other = wear_scene_effect_at(scene, i);
-    if (wear_effect_clock_kind(other) == WEAR_CLOCK_TIME)
-      time = fmax(time, wear_effect_clock(other));
-    else if (wear_effect_clock_kind(other) == WEAR_CLOCK_DISTANCE)
-      distance = fmax(distance, wear_effect_clock(other));
-  }
+  double time, distance;
+  wear_scene_clock(scene, WEAR_CLOCK_TIME, &time);
+  wear_scene_clock(scene, WEAR_CLOCK_DISTANCE, &distance);
   row[0] = (double)(wear_scene_step_count(scene) + 1); /* the step being completed */
   row[1] = time;
   row[2] = distance;

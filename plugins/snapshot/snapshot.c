@@ -75,23 +75,12 @@ static void snap_destroy(void *state) {
 /* The scene's time: the largest clock of the time effects (what the DEM has simulated); in a
  * scene without any, the outer steps completed, so the index's times still increase. */
 static double scene_time(WearScene *scene, int64_t steps) {
-  double t = 0.0;
-  int timed = 0;
-  for (int i = 0; i < wear_scene_effect_count(scene); i++) {
-    WearEffect *other = wear_scene_effect_at(scene, i);
-    if (wear_effect_clock_kind(other) == WEAR_CLOCK_TIME) {
-      t = fmax(t, wear_effect_clock(other));
-      timed = 1;
-    }
-  }
-  return timed ? t : (double)steps;
+  double t;
+  return wear_scene_clock(scene, WEAR_CLOCK_TIME, &t) ? t : (double)steps;
 }
 
 static int has_time_effect(WearScene *scene) {
-  for (int i = 0; i < wear_scene_effect_count(scene); i++)
-    if (wear_effect_clock_kind(wear_scene_effect_at(scene, i)) == WEAR_CLOCK_TIME)
-      return 1;
-  return 0;
+  return wear_scene_clock(scene, WEAR_CLOCK_TIME, NULL);
 }
 
 /* "<output>_<index>.h5" (full) and its basename (as the index references it). */

@@ -73,6 +73,12 @@ int main(void) {
   for (int64_t i = 0; i < wear_field_count(T); i++)
     CHECK_CLOSE(t[i], exact, 1e-10, "exact propagator: round-off only");
   CHECK_CLOSE(wear_effect_clock(wear_scene_effect_at(s, 2)), 20.0, 1e-12, "40 x 0.5 s");
+  /* the scene's clocks: decay is its only time effect, nothing measures distance */
+  double scene_t = -1, scene_s = -1;
+  CHECK(wear_scene_clock(s, WEAR_CLOCK_TIME, &scene_t) == 1);
+  CHECK_CLOSE(scene_t, 20.0, 1e-12, "the scene's time is the decay clock");
+  CHECK(wear_scene_clock(s, WEAR_CLOCK_DISTANCE, &scene_s) == 0 && scene_s == 0);
+  CHECK(wear_scene_clock(s, WEAR_CLOCK_TIME, NULL) == 1);
   int64_t nrows;
   int ncols;
   const double *rows;

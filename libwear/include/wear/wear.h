@@ -359,6 +359,10 @@ double wear_effect_clock(const WearEffect *e);  /* seconds, metres or steps so f
 int wear_effect_clock_kind(const WearEffect *e);
 int wear_scene_effect_count(const WearScene *scene);
 WearEffect *wear_scene_effect_at(WearScene *scene, int index); /* in execution order after setup */
+/* The scene's clock of one kind (WEAR_CLOCK_TIME: seconds simulated, WEAR_CLOCK_DISTANCE:
+ * metres): the furthest clock of its effects of that kind, 0 when none (*value may be NULL).
+ * Returns 1 when an effect of that kind exists, else 0. */
+int wear_scene_clock(WearScene *scene, int kind, double *value);
 int wear_scene_effect(WearScene *scene, const char *instance, WearEffect **out);
 
 /* Load the named plugins (only those), validate parameters, order the effects, run each
