@@ -21,9 +21,19 @@ import time
 
 import numpy as np
 
-from pywear import dem
+from pywear import dem, materials
 
 SEED_EXPERIMENT, SEED_EDEM = 35.69, 35.55  # deg, seed 001 Table 1
+
+
+
+def soil_with_rolling_friction(soil, mur):
+    """A copy of the soil Material with contact.soil.rolling_friction = mur (named after it),
+    every other number as the file."""
+    props = {k: (soil[k], soil.unit(k)) for k in soil.keys() if not isinstance(soil[k], str)}
+    props["contact.soil.rolling_friction"] = (mur, "1")
+    return materials.Material.new(f"{soil.name}_mur{mur:.4f}", "soil", props)
+
 
 if __name__ == "__main__":
     ap = argparse.ArgumentParser()
@@ -32,6 +42,12 @@ if __name__ == "__main__":
     ap.add_argument("--height", type=float, default=0.105)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--rolling", default="standard")
+    ap.add_argument("--soil", default="seed001_soil", help="soil material (data directories)")
+    ap.add_argument("--rolling-friction", type=float,
+                    help="soil-soil rolling friction coefficient (contact.soil.rolling_friction "
+                    "of a copy of --soil; everything else, soil-steel included, as the file)")
+    ap.add_argument("--csv", help="the CSV the run is appended to (default "
+                    "docs/dem_static_angle.csv; a new file also gets the rolling friction)")
     ap.add_argument("--threads", type=int, default=1, help="OpenMP threads of the force "
                     "loop (the result is the same physics; 1 is bit-identical run to run)")
     ap.add_argument("--time-step-fraction", type=float, default=0.15,
@@ -49,8 +65,13 @@ if __name__ == "__main__":
         print(f"[{time.perf_counter() - t:7.0f} s wall {time.process_time() - cpu:7.0f} s cpu, "
               f"load {os.getloadavg()[0]:.1f}] {msg}", flush=True)
 
+    soil = materials.load("soil", a.soil)
+    if a.rolling_friction is not None:
+        soil = soil_with_rolling_friction(soil, a.rolling_friction)
+    mur = soil.real("contact.soil.rolling_friction")
+    log(f"soil {soil.name}: soil-soil rolling friction {mur:g}")
     r = dem.static_angle(diameter=a.diameter, height=a.height, lift_speed=a.lift_speed,
-                         seed=a.seed, rolling=a.rolling, threads=a.threads,
+                         soil=soil, seed=a.seed, rolling=a.rolling, threads=a.threads,
                          time_step_fraction=a.time_step_fraction, rest_time=a.rest_time,
                          insert_fraction=a.insert_fraction, log=log)
     wall, cpu = time.perf_counter() - t, time.process_time() - cpu
@@ -63,18 +84,24 @@ if __name__ == "__main__":
           f"{r.angle:.2f} deg ({r.angle - SEED_EXPERIMENT:+.2f}); {r.count} spheres, simulated "
           f"settle/lift/rest {r.times[0]:.2f}/{r.times[1]:.2f}/{r.times[2]:.2f} s, wall {wall:.0f} s, "
           f"CPU {cpu:.0f} s, load {load:.1f}")
-    out = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "docs",
-                       "dem_static_angle.csv")
-    new = not os.path.exists(out)
+    out = a.csv or os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "docs",
+                                "dem_static_angle.csv")
+    row = {"diameter_m": a.diameter, "height_m": a.height, "lift_speed_m_s": a.lift_speed,
+           "seed": a.seed, "rolling": a.rolling, "soil_rolling_friction": f"{mur:g}",
+           "spheres": r.count, "angle_deg": f"{r.angle:.3f}", "std_deg": f"{r.std:.3f}"}
+    row.update({f"view{30 * k}_deg": f"{v:.3f}" for k, v in enumerate(r.views)})
+    row.update({"wall_s": f"{wall:.0f}", "cpu_s": f"{cpu:.0f}", "load_1min": f"{load:.1f}",
+                "time_step_fraction": a.time_step_fraction, "threads": a.threads,
+                "rest_time_s": a.rest_time, "insert_fraction": a.insert_fraction,
+                "settle_lift_rest_s": "/".join(f"{q:.2f}" for q in r.times),
+                "fill_spheres": r.fill_count})
+    if os.path.exists(out):  # keep an existing file's columns (older files lack a few)
+        with open(out, newline="") as f:
+            fields = next(csv.reader(f))
+    else:
+        fields = list(row)
     with open(out, "a", newline="") as f:
-        w = csv.writer(f)
-        if new:
-            w.writerow(["diameter_m", "height_m", "lift_speed_m_s", "seed", "rolling",
-                        "spheres", "angle_deg", "std_deg"]
-                       + [f"view{30 * k}_deg" for k in range(6)]
-                       + ["wall_s", "cpu_s", "load_1min", "time_step_fraction", "threads",
-                          "rest_time_s", "insert_fraction", "settle_lift_rest_s"])
-        w.writerow([a.diameter, a.height, a.lift_speed, a.seed, a.rolling, r.count,
-                    f"{r.angle:.3f}", f"{r.std:.3f}"] + [f"{v:.3f}" for v in r.views] +
-                   [f"{wall:.0f}", f"{cpu:.0f}", f"{load:.1f}", a.time_step_fraction, a.threads,
-                    a.rest_time, a.insert_fraction, "/".join(f"{q:.2f}" for q in r.times)])
+        w = csv.DictWriter(f, fields, extrasaction="ignore")
+        if f.tell() == 0:
+            w.writeheader()
+        w.writerow(row)

@@ -1020,10 +1020,15 @@ def static_angle(diameter=0.046, height=0.105, lift_speed=0.01, soil="seed001_so
     feeder column, settled, struck off at ``height``), then lifted at ``lift_speed`` (m/s;
     seed: 10 mm/s) until its bottom is above the fill, and the pile left to come to rest
     (kinetic energy per particle below ``ke_per_particle`` J, at most rest_time s).  The
-    angle is measured with ``pile_angle`` (six views).  log: optional callable(str) told
+    angle is measured with ``pile_angle`` (six views).  soil: a name in the data directories
+    or a pywear Material (added to both scenes).  log: optional callable(str) told
     the progress of each phase (a full-size run takes hours).  Returns a StaticAngle."""
+    from . import materials
     from .scene import Scene
     where = "static_angle"
+    # a Material built in code (e.g. a rolling friction under calibration) goes into each scene
+    own = soil if isinstance(soil, materials.Material) else None
+    soil_name = own.name if own is not None else soil
     diameter = _positive(where, "diameter", diameter, "m")
     height = _positive(where, "height", height, "m")
     lift_speed = _positive(where, "lift_speed", lift_speed, "m/s")
@@ -1046,7 +1051,9 @@ def static_angle(diameter=0.046, height=0.105, lift_speed=0.01, soil="seed001_so
     domain = f"{-far}, {-far}, -0.01, {far}, {far}, {column + 0.1}"
     # 1. fill: feeder pipe as tall as the loose column, settle, strike off at the height
     fill = Scene()
-    fill.add_effect("dem", "dem", materials=soil, wall_material=wall_material,
+    if own is not None:
+        fill.add_material(own)
+    fill.add_effect("dem", "dem", materials=soil_name, wall_material=wall_material,
                     walls="0, 0, 0, 0, 0, 1", duration=duration, domain=domain,
                     time_step_fraction=time_step_fraction, **dem_params)
     fill.add_surface("pipe", *pipe(diameter, column + 2 * r0, segments))
@@ -1063,7 +1070,9 @@ def static_angle(diameter=0.046, height=0.105, lift_speed=0.01, soil="seed001_so
     x, r = x[keep], r[keep]
     # 2. lift: a new scene (its clock starts at 0, where the pipe is made)
     lift = Scene()
-    lift.add_effect("dem", "dem", materials=soil, wall_material=wall_material,
+    if own is not None:
+        lift.add_material(own)
+    lift.add_effect("dem", "dem", materials=soil_name, wall_material=wall_material,
                     walls="0, 0, 0, 0, 0, 1", duration=duration, domain=domain,
                     time_step_fraction=time_step_fraction, **dem_params)
     surf = lift.add_surface("pipe", *pipe(diameter, height, segments))
