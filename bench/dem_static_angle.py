@@ -175,6 +175,50 @@ def calibrate(a, out):
         append_row(out, run_once(a, m))
 
 
+def plot(paths, svg):
+    """Angle against soil-soil mu_r (bars: the std over the six views), one colour per lift
+    speed, the seed's experiment as a line with its view std as a band."""
+    import svg_plot
+    rows = []
+    for p in paths:
+        if os.path.exists(p):
+            with open(p, newline="") as f:
+                rows += [r for r in csv.DictReader(f)
+                         if float(r["diameter_m"]) == 0.046 and r["rolling"] == "standard"]
+    pts = [(float(r.get("soil_rolling_friction") or 0.3), float(r["angle_deg"]),
+            float(r["std_deg"]), float(r["lift_speed_m_s"]), float(r.get("sleep_distance_m") or 0))
+           for r in rows]
+    ys = [p[1] + s * p[2] for p in pts for s in (-1, 1)] + [SEED_EXPERIMENT - 1.16,
+                                                            SEED_EXPERIMENT + 1.16]
+    ax = svg_plot.Axes(0, 0, 520, 340, 58, (0, max(p[0] for p in pts) * 1.1),
+                       (min(ys) - 1, max(ys) + 1))
+    parts = ax.frame("Full-size static angle (46 x 105 mm) against rolling friction",
+                     "soil-soil rolling friction mu_r (standard, type A)", "pile angle (deg)")
+    x0, x1 = ax.X(ax.x0), ax.X(ax.x1)
+    parts.append(f'<rect x="{x0:.1f}" y="{ax.Y(SEED_EXPERIMENT + 1.16):.1f}" '
+                 f'width="{x1 - x0:.1f}" height="{ax.Y(SEED_EXPERIMENT - 1.16) - ax.Y(SEED_EXPERIMENT + 1.16):.1f}" '
+                 f'fill="#999" fill-opacity="0.2"/>')
+    parts.append(svg_plot.polyline([(x0, ax.Y(SEED_EXPERIMENT)), (x1, ax.Y(SEED_EXPERIMENT))],
+                                   "#555"))
+    parts.append(svg_plot.text(x0 + 6, ax.Y(SEED_EXPERIMENT) - 5,
+                               "seed 001 experiment 35.69 +- 1.16 deg (views)", 10))
+    colours = {0.1: "#1f77b4", 0.03: "#d62728", 0.01: "#2ca02c"}
+    legend = []
+    for m, ang, sd, v, sleep in pts:
+        c = colours.get(v, "#ff7f0e")
+        parts.append(svg_plot.errorbar(ax.X(m), ax.Y(ang - sd), ax.Y(ang + sd), c))
+        parts.append(svg_plot.marker(ax.X(m), ax.Y(ang), c, 4 if not sleep else 2,
+                                     f"mu_r {m:g}, {v:g} m/s: {ang:.2f} +- {sd:.2f} deg"))
+        if v not in legend:
+            legend.append(v)
+    for k, v in enumerate(sorted(legend, reverse=True)):
+        y = ax.Y(ax.y1) + 16 + 14 * k
+        parts.append(svg_plot.marker(x1 - 110, y - 4, colours.get(v, "#ff7f0e"), 4))
+        parts.append(svg_plot.text(x1 - 100, y, f"lift {v:g} m/s", 10))
+    svg_plot.write(svg, 520, 340, parts)
+    print(f"wrote {svg} ({len(pts)} runs)")
+
+
 if __name__ == "__main__":
     ap = argparse.ArgumentParser()
     ap.add_argument("--lift-speed", type=float, default=0.01)
@@ -211,8 +255,14 @@ if __name__ == "__main__":
                     help="deg, --calibrate stops within this of the target (default: the "
                     "seed's own std over the six views, 1.16 deg, rounded down)")
     ap.add_argument("--max-runs", type=int, default=5, help="--calibrate: at most this many")
+    ap.add_argument("--plot", action="store_true", help="only write "
+                    "docs/dem_static_angle_calibration.svg from the full-size rows of the CSVs")
     a = ap.parse_args()
-    if a.calibrate is not None:
+    if a.plot:
+        plot([os.path.join(DOCS, "dem_static_angle.csv"),
+              os.path.join(DOCS, "dem_static_angle_calibration.csv")],
+             os.path.join(DOCS, "dem_static_angle_calibration.svg"))
+    elif a.calibrate is not None:
         calibrate(a, a.csv or os.path.join(DOCS, "dem_static_angle_calibration.csv"))
     else:
         append_row(a.csv or os.path.join(DOCS, "dem_static_angle.csv"),
