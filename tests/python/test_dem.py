@@ -432,3 +432,31 @@ def test_static_angle_reduced():
     assert a.count == a.fill_count  # nothing left the domain
     assert a.angle == pytest.approx(35.69, abs=7.0)
     assert np.all(np.isfinite(a.views))
+
+
+@needs_dem
+def test_calibrated_soil_is_table_2_with_the_calibrated_rolling_friction_and_piles_lower():
+    # data/materials/soil/seed001_soil_calibrated.toml: Table 2 with the soil-soil rolling
+    # friction calibrated on the full-size static angle test (docs/dem.md, "Calibrating the
+    # rolling friction"; 0.2127 stood at 35.94 deg, Table 2's 0.3 at 43.5).  Everything else
+    # must be seed001_soil's, exactly.
+    table2 = pywear.materials.load("soil", "seed001_soil")
+    cal = pywear.materials.load("soil", "seed001_soil_calibrated")
+    assert cal["contact.soil.rolling_friction"] == 0.2127
+    assert table2["contact.soil.rolling_friction"] == 0.3
+    for key in table2.keys():
+        if key not in ("contact.soil.rolling_friction", "description"):
+            assert cal[key] == table2[key] and cal.unit(key) == table2.unit(key), key
+    assert set(cal.keys()) == set(table2.keys())
+    # The reduced pile (20 x 30 mm, ~300 spheres, ~3 s of CPU each) with either soil, the same
+    # insertion.  Measured at these settings, seeds 1 / 2 / 3: Table 2 33.6 / 37.0 / 39.8 deg,
+    # calibrated 22.0 / 25.4 / 34.3, lower by 11.6 / 11.6 / 5.5 (9.6 +- 3.5).  The margin of
+    # 2 deg is 2.2 of those stds below the mean; if the file's rolling friction did not reach
+    # the soil-soil pairs the two runs would be bit-identical (difference 0).  (The reduced
+    # pile is far below the full size's 35.9 deg: too small to stand for it, docs/dem.md.)
+    kw = dict(diameter=0.02, height=0.03, lift_speed=0.1, seed=1, insert_fraction=0.3,
+              time_step_fraction=0.3)
+    low = dem.static_angle(soil="seed001_soil_calibrated", **kw)
+    high = dem.static_angle(soil="seed001_soil", **kw)
+    assert low.count == low.fill_count and high.count == high.fill_count  # none left
+    assert high.angle - low.angle > 2.0
