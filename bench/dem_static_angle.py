@@ -190,7 +190,8 @@ def plot(paths, svg):
            for r in rows]
     ys = [p[1] + s * p[2] for p in pts for s in (-1, 1)] + [SEED_EXPERIMENT - 1.16,
                                                             SEED_EXPERIMENT + 1.16]
-    ax = svg_plot.Axes(0, 0, 520, 340, 58, (0, max(p[0] for p in pts) * 1.1),
+    ax = svg_plot.Axes(0, 0, 520, 340, 58, (min(p[0] for p in pts) - 0.02,
+                                            max(p[0] for p in pts) + 0.02),
                        (min(ys) - 1, max(ys) + 1))
     parts = ax.frame("Full-size static angle (46 x 105 mm) against rolling friction",
                      "soil-soil rolling friction mu_r (standard, type A)", "pile angle (deg)")
@@ -200,8 +201,8 @@ def plot(paths, svg):
                  f'fill="#999" fill-opacity="0.2"/>')
     parts.append(svg_plot.polyline([(x0, ax.Y(SEED_EXPERIMENT)), (x1, ax.Y(SEED_EXPERIMENT))],
                                    "#555"))
-    parts.append(svg_plot.text(x0 + 6, ax.Y(SEED_EXPERIMENT) - 5,
-                               "seed 001 experiment 35.69 +- 1.16 deg (views)", 10))
+    parts.append(svg_plot.text(x1 - 6, ax.Y(SEED_EXPERIMENT) - 5,
+                               "seed 001 experiment 35.69 +- 1.16 deg (views)", 10, "end"))
     colours = {0.1: "#1f77b4", 0.03: "#d62728", 0.01: "#2ca02c"}
     legend = []
     for m, ang, sd, v, sleep in pts:
@@ -212,7 +213,7 @@ def plot(paths, svg):
         if v not in legend:
             legend.append(v)
     for k, v in enumerate(sorted(legend, reverse=True)):
-        y = ax.Y(ax.y1) + 16 + 14 * k
+        y = ax.Y(ax.y0) - 10 - 14 * k  # bottom right: low mu_r piles low, on the left
         parts.append(svg_plot.marker(x1 - 110, y - 4, colours.get(v, "#ff7f0e"), 4))
         parts.append(svg_plot.text(x1 - 100, y, f"lift {v:g} m/s", 10))
     svg_plot.write(svg, 520, 340, parts)
