@@ -19,6 +19,7 @@ TARGET degrees (regula falsi once two runs bracket it, secant before), one full 
 mu_r (fill included: the fill's packing depends on mu_r too).  Runs already in the CSVs with
 the same settings are reused, so an interrupted search resumes where it stopped; with none,
 it starts from --start.  It stops when a run is within --tolerance of the target.
+--plot only redraws docs/dem_static_angle_calibration.svg from the full-size rows of the CSVs.
 """
 import argparse
 import csv
@@ -216,6 +217,9 @@ def plot(paths, svg):
         y = ax.Y(ax.y0) - 10 - 14 * k  # bottom right: low mu_r piles low, on the left
         parts.append(svg_plot.marker(x1 - 110, y - 4, colours.get(v, "#ff7f0e"), 4))
         parts.append(svg_plot.text(x1 - 100, y, f"lift {v:g} m/s", 10))
+    if any(p[4] for p in pts):
+        y = ax.Y(ax.y0) - 10 - 14 * len(legend)
+        parts.append(svg_plot.text(x1 - 100, y, "small: with sleeping", 10))
     svg_plot.write(svg, 520, 340, parts)
     print(f"wrote {svg} ({len(pts)} runs)")
 
