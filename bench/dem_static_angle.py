@@ -197,9 +197,9 @@ def plot(paths, svg):
     parts = ax.frame("Full-size static angle (46 x 105 mm) against rolling friction",
                      "soil-soil rolling friction mu_r (standard, type A)", "pile angle (deg)")
     x0, x1 = ax.X(ax.x0), ax.X(ax.x1)
-    parts.append(f'<rect x="{x0:.1f}" y="{ax.Y(SEED_EXPERIMENT + 1.16):.1f}" '
-                 f'width="{x1 - x0:.1f}" height="{ax.Y(SEED_EXPERIMENT - 1.16) - ax.Y(SEED_EXPERIMENT + 1.16):.1f}" '
-                 f'fill="#999" fill-opacity="0.2"/>')
+    band_top, band_bottom = ax.Y(SEED_EXPERIMENT + 1.16), ax.Y(SEED_EXPERIMENT - 1.16)
+    parts.append(f'<rect x="{x0:.1f}" y="{band_top:.1f}" width="{x1 - x0:.1f}" '
+                 f'height="{band_bottom - band_top:.1f}" fill="#999" fill-opacity="0.2"/>')
     parts.append(svg_plot.polyline([(x0, ax.Y(SEED_EXPERIMENT)), (x1, ax.Y(SEED_EXPERIMENT))],
                                    "#555"))
     parts.append(svg_plot.text(x1 - 6, ax.Y(SEED_EXPERIMENT) - 5,
