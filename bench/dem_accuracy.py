@@ -15,21 +15,25 @@ the tool's width and 2 x its depth), each against its finest setting:
   bin width   2, 3, 4, 6 x the tool's width (reference 6 x)
   bin depth   1.5, 2, 3 x the tool's depth (reference 3 x)
 
-The time step and the radius are run on two settled bins (seeds 11, 12; the table shows their
-mean), the bin size on one.  Settled bins are built once per (s, width, depth, seed) and cached
-in out/dem_accuracy/ (not in git), as are the passes' results (delete the folder to rerun).
-Writes docs/dem_accuracy.csv and docs/dem_accuracy.svg (--quick: a small version into out/).
+The laid-out soil is handed the contact springs it had in the settled bin (SoilSource
+histories, as tool_pass does); a control knob lays the base case out without them.  The time
+step is run on four settled bins (seeds 11-14: its wear trend is the study's strongest claim,
+and the spread of the four per-bin slopes gives the slope's error), the radius on two (11, 12),
+the springs control on four, the bin size on one (11); the table shows the mean over bins.
+Settled bins are built once per (s, width, depth, seed) and cached in out/dem_accuracy/ (not in
+git; a bin saved without contact histories is built again), as is each pass, one file per pass
+keyed by its settings and whether the springs were handed over (delete the folder to rerun).
+Two runs with different --only may share the cache at once (a bin is built under a lock).
+Writes docs/dem_accuracy.csv and docs/dem_accuracy.svg (--quick: a smaller version into out/).
 
 usage (from the repository root of a build tree, see docs/dem.md):
     PYTHONPATH=build WEAR_DATA_PATH=data WEAR_PLUGIN_PATH=build/plugins/dem \
-        nice -n 5 python3 bench/dem_accuracy.py [--quick] [--only KNOB,...] [--bins SEED,...]
-        [--cached]
---only runs some knobs (time_step, radius, bin_width, bin_depth), --bins some source bins
-(seeds 11, 12), the CSV and plot then holding only them; --cached takes cached passes
-as they are, also those cached before the tool's normal force and slip were read (normal_N
-and slip_per_m then empty; without it such passes are rerun).
+        nice -n 10 python3 bench/dem_accuracy.py [--quick] [--only KNOB,...] [--bins SEED,...]
+--only runs some knobs (time_step, radius, bin_width, bin_depth, springs), --bins some source
+bins (seeds 11-14), the CSV and plot then holding only them.
 """
 import csv
+import fcntl
 import json
 import math
 import os
@@ -49,8 +53,6 @@ ONLY = sys.argv[sys.argv.index("--only") + 1].split(",") if "--only" in sys.argv
 # --bins 11: only the source bins of these seeds
 BINS = [int(v) for v in sys.argv[sys.argv.index("--bins") + 1].split(",")] \
     if "--bins" in sys.argv else None
-# --cached: take a cached pass as it is, also one cached before normal_N and slip were read
-CACHED = "--cached" in sys.argv
 ROOT = os.path.join(HERE, "..")
 CACHE = os.path.join(ROOT, "out", "dem_accuracy_quick" if QUICK else "dem_accuracy")
 OUT_DIR = CACHE if QUICK else os.path.join(ROOT, "docs")
@@ -62,18 +64,22 @@ DEPTH = 0.01         # m, the tool's working depth
 TRAVEL = 0.05 if QUICK else 0.10           # m
 TEST = (0.012, 0.045) if QUICK else (0.015, 0.09)  # m: leading-edge x of the test zone
 ARCHARD = 0.8e-12    # m^2/N, seed 001's wear factor (NM360): volume per (normal force x slip)
-BASE = dict(s=1.0, width=3.0, bed=2.0, frac=0.15)  # width in tool widths, bed in tool depths
+# width in tool widths, bed in tool depths; springs 1: the laid-out soil gets its contact
+# histories from the bin (SoilSource(histories=True), tool_pass's default), 0: it starts without
+BASE = dict(s=1.0, width=3.0, bed=2.0, frac=0.15, springs=1)
 
 if QUICK:
     KNOBS = [("time_step", "frac", [0.1, 0.4], 0.1, (11,)),
              ("radius", "s", [1.0, 2.0], 1.0, (11,)),
              ("bin_width", "width", [2.0, 3.0], 3.0, (11,)),
-             ("bin_depth", "bed", [2.0, 3.0], 3.0, (11,))]
+             ("bin_depth", "bed", [2.0, 3.0], 3.0, (11,)),
+             ("springs", "springs", [1, 0], 1, (11,))]
 else:
-    KNOBS = [("time_step", "frac", [0.05, 0.1, 0.15, 0.2, 0.3, 0.4], 0.05, (11, 12)),
+    KNOBS = [("time_step", "frac", [0.05, 0.1, 0.15, 0.2, 0.3, 0.4], 0.05, (11, 12, 13, 14)),
              ("radius", "s", [1.0, 1.5, 2.0, 3.0], 1.0, (11, 12)),
              ("bin_width", "width", [2.0, 3.0, 4.0, 6.0], 6.0, (11,)),
-             ("bin_depth", "bed", [1.5, 2.0, 3.0], 3.0, (11,))]
+             ("bin_depth", "bed", [1.5, 2.0, 3.0], 3.0, (11,)),
+             ("springs", "springs", [1, 0], 1, (11, 12, 13, 14))]
 
 
 def source_bin(s, width, bed, seed):
@@ -84,7 +90,19 @@ def source_bin(s, width, bed, seed):
     size = (lx, width * TOOL_W, bed * DEPTH)
     name = f"bin_s{s:g}_w{width:g}_d{bed:g}_seed{seed}"
     path, meta_path = os.path.join(CACHE, name + ".h5"), os.path.join(CACHE, name + ".json")
-    if not os.path.exists(meta_path):
+    # another run of the study (--only) may be building the same bin: one at a time
+    with open(os.path.join(CACHE, name + ".lock"), "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        return _build_bin(name, size, s, seed, path, meta_path)
+
+
+def _build_bin(name, size, s, seed, path, meta_path):
+    meta = None
+    if os.path.exists(meta_path):
+        with open(meta_path) as f:
+            meta = json.load(f)
+    # a bin saved before soil_bin kept the contact histories has none to hand over: rebuild
+    if meta is None or not meta.get("history_entries"):
         c0 = time.process_time()
         # soil_bin's seeded insertion at a solid fraction of 0.25 can jam in a narrow box of
         # coarse spheres (s = 1.5, seed 12 placed 1683 of 1684): then it inserts at 0.2
@@ -98,34 +116,42 @@ def source_bin(s, width, bed, seed):
                 print(f"  {name}: {err}; inserting at 0.2", flush=True)
         meta = dict(count=b.count, core_bulk_density=b.core_bulk_density,
                     bulk_density=b.bulk_density, bed_height=b.bed_height, settled=b.settled,
-                    insert_fraction=fill, settle_cpu_s=time.process_time() - c0)
+                    insert_fraction=fill, settle_cpu_s=time.process_time() - c0,
+                    history_entries=dem.SoilSource(path).h_count)
         if not b.settled:
             raise RuntimeError(f"{name}: the bin did not settle: {b}")
+        if not meta["history_entries"]:
+            raise RuntimeError(f"{name}: the saved bin holds no contact histories")
         with open(meta_path, "w") as f:
             json.dump(meta, f)
         print(f"  built {name}: {b} in {meta['settle_cpu_s']:.1f} CPU s", flush=True)
-    with open(meta_path) as f:
-        return path, json.load(f)
+    return path, meta
 
 
-def one(s, width, bed, frac, seed, done):
-    """One pass (cached by its settings in done, saved after each new pass)."""
-    key = f"s{s:g}_w{width:g}_d{bed:g}_f{frac:g}_seed{seed}"
-    if key not in done or ("normal_N" not in done[key] and not CACHED):
-        path, meta = source_bin(s, width, bed, seed)
-        r = dem_accuracy_pass.wear_pass(dem.SoilSource(path), dem.plate(TOOL_W, TOOL_L, RAKE),
-                                        SPEED, DEPTH, TRAVEL, TEST, time_step_fraction=frac)
-        row = {k: v for k, v in r.items() if not hasattr(v, "__len__")}
-        row.update(bin_particles=meta["count"], core_bulk_density=meta["core_bulk_density"],
-                   settle_cpu_s=meta["settle_cpu_s"])
-        done[key] = row
-        with open(os.path.join(CACHE, "runs.json"), "w") as f:
-            json.dump(done, f, indent=1)
-        print(f"  {key}: draft {row['draft_N']:.3f} +- {row['draft_err_N']:.3f} N, wear "
+def one(s, width, bed, frac, springs, seed):
+    """One pass, cached in its own file keyed by its settings (h1: springs handed over)."""
+    key = f"s{s:g}_w{width:g}_d{bed:g}_f{frac:g}_h{springs:d}_seed{seed}"
+    run_path = os.path.join(CACHE, "runs", key + ".json")
+    if os.path.exists(run_path):
+        with open(run_path) as f:
+            return json.load(f)
+    path, meta = source_bin(s, width, bed, seed)
+    src = dem.SoilSource(path, histories=bool(springs))
+    r = dem_accuracy_pass.wear_pass(src, dem.plate(TOOL_W, TOOL_L, RAKE), SPEED, DEPTH, TRAVEL,
+                                    TEST, time_step_fraction=frac)
+    row = {k: v for k, v in r.items() if not hasattr(v, "__len__")}
+    row.update(bin_particles=meta["count"], core_bulk_density=meta["core_bulk_density"],
+               settle_cpu_s=meta["settle_cpu_s"], key=key,
+               load=os.getloadavg()[0], nice=os.nice(0))
+    os.makedirs(os.path.dirname(run_path), exist_ok=True)
+    with open(run_path + ".part", "w") as f:
+        json.dump(row, f, indent=1)
+    os.replace(run_path + ".part", run_path)  # a reader never sees half a file
+    print(f"  {key}: draft {row['draft_N']:.3f} +- {row['draft_err_N']:.3f} N, wear "
               f"{row['wear_N']:.4f} +- {row['wear_err_N']:.4f} N, CNSP {row['contacts']:.1f}, "
               f"{row['particles']} particles, {row['cpu_s']:.1f} CPU s, {row['wall_s']:.1f} s "
-              f"wall", flush=True)
-    return done[key]
+              f"wall, {row['histories']} springs handed over", flush=True)
+    return row
 
 
 def deviation(v, e, ref, eref):
@@ -134,12 +160,17 @@ def deviation(v, e, ref, eref):
 
 
 def seed_mean(rows):
-    """Mean over bins of the same setting; the error of a mean of independent means."""
+    """Mean over bins of the same setting; the error of a mean of independent means, and
+    (spread_err) the standard error from the spread of the bins' values, std / sqrt(n)."""
     n = len(rows)
     out = dict(rows[0])
     for k in ("draft_N", "wear_N", "contacts", "cpu_s", "wall_s", "particle_steps",
-              "particles", "core_bulk_density", "bed_height_mm"):
+              "particles", "core_bulk_density", "bed_height_mm", "histories", "load"):
         out[k] = sum(r[k] for r in rows) / n
+    for k in ("draft_N", "wear_N"):
+        m = out[k]
+        out[k.replace("_N", "_spread_err_N")] = math.sqrt(
+            sum((r[k] - m) ** 2 for r in rows) / (n - 1) / n) if n > 1 else math.nan
     for k in ("normal_N", "slip_per_m"):
         out[k] = sum(r.get(k, math.nan) for r in rows) / n
     for k in ("draft_err_N", "wear_err_N", "contacts_err", "normal_err_N", "slip_per_m_err"):
@@ -148,12 +179,13 @@ def seed_mean(rows):
     return out
 
 
-def trend(table, knob, col):
-    """Weighted least-squares line through all passes of a knob (every bin): col against the
-    knob's value, weights 1 / error^2, the slope's error widened by sqrt(reduced chi^2) when
-    the scatter exceeds the errors.  Returns (slope, its error, value at 0) in col's units per
-    unit of the knob."""
-    rows = [r for r in table if r["knob"] == knob and r["seed"] != "mean"]
+def trend(table, knob, col, seed=None):
+    """Weighted least-squares line through the passes of a knob (every bin, or the bin of
+    ``seed``): col against the knob's value, weights 1 / error^2, the slope's error widened by
+    sqrt(reduced chi^2) when the scatter exceeds the errors.  Returns (slope, its error, value
+    at 0) in col's units per unit of the knob."""
+    rows = [r for r in table if r["knob"] == knob and r["seed"] != "mean" and
+            (seed is None or r["seed"] == seed)]
     x = [r["value"] for r in rows]
     y = [r[col] for r in rows]
     w = [1 / r[col.replace("_N", "_err_N")] ** 2 for r in rows]
@@ -181,7 +213,9 @@ def markdown(table):
                     return "reference"
                 d, e = 100 * r[c + "_dev"], 100 * r[c + "_dev_err"]
                 return f"{d:+.0f} ± {e:.0f} %" + ("" if abs(d) <= 2 * e else " **")
-            v = f"{100 * r['value']:g} %" if knob == "time_step" else f"{r['value']:g}"
+            v = f"{100 * r['value']:g} %" if knob == "time_step" else \
+                ("handed over" if r["value"] else "none") if knob == "springs" else \
+                f"{r['value']:g}"
             lines.append(f"| {knob} | {v} | {r['particles']:.0f} | "
                          f"{r['tool_width_over_d']:.1f}, {r['depth_over_d']:.1f} | "
                          f"{r['draft_N']:.2f} ± {r['draft_err_N']:.2f} | "
@@ -196,8 +230,6 @@ def markdown(table):
 
 def main():
     os.makedirs(CACHE, exist_ok=True)
-    runs_path = os.path.join(CACHE, "runs.json")
-    done = json.load(open(runs_path)) if os.path.exists(runs_path) else {}
     table = []
     for knob, param, values, ref_value, seeds in KNOBS:
         if ONLY and knob not in ONLY:
@@ -208,7 +240,8 @@ def main():
             cfg = dict(BASE, **{param: v})
             per_seed = []
             for seed in seeds if BINS is None else [b for b in seeds if b in BINS]:
-                r = dict(one(cfg["s"], cfg["width"], cfg["bed"], cfg["frac"], seed, done))
+                r = dict(one(cfg["s"], cfg["width"], cfg["bed"], cfg["frac"], cfg["springs"],
+                             seed))
                 meta = source_bin(cfg["s"], cfg["width"], cfg["bed"], seed)[1]
                 r.update(knob=knob, value=v, seed=seed, bed_height_mm=1e3 * meta["bed_height"],
                          insert_fraction=meta.get("insert_fraction", 0.25), **cfg)
@@ -223,14 +256,16 @@ def main():
                 if v == ref_value:
                     r["draft_dev_err"] = r["wear_dev_err"] = 0.0
                 table.append(r)
-    cols = ["knob", "value", "seed", "s", "width", "bed", "frac", "radius_mm",
+    cols = ["knob", "value", "seed", "s", "width", "bed", "frac", "springs", "histories",
+            "radius_mm",
             "tool_width_over_d", "depth_over_d", "bin_width_mm", "bed_asked_mm", "bed_height_mm",
             "substep_s",
-            "particles", "core_bulk_density", "draft_N", "draft_err_N", "draft_dev",
-            "draft_dev_err", "wear_N", "wear_err_N", "wear_dev", "wear_dev_err",
+            "particles", "core_bulk_density", "draft_N", "draft_err_N", "draft_spread_err_N",
+            "draft_dev", "draft_dev_err", "wear_N", "wear_err_N", "wear_spread_err_N",
+            "wear_dev", "wear_dev_err",
             "archard_mm3_per_m", "contacts", "contacts_err", "normal_N", "normal_err_N",
             "slip_per_m", "slip_per_m_err", "rows", "particle_steps", "cpu_s",
-            "wall_s", "settle_cpu_s", "insert_fraction", "within_2se"]
+            "wall_s", "load", "settle_cpu_s", "insert_fraction", "within_2se"]
     for r in table:
         d = 2 * R0 * r["s"]
         r.update(radius_mm=1e3 * R0 * r["s"], tool_width_over_d=TOOL_W / d,
@@ -249,11 +284,27 @@ def main():
     md = markdown(table)
     for col in ("draft_N", "wear_N") if any(r["knob"] == "time_step" for r in table) else ():
         b, e, y0 = trend(table, "time_step", col)
-        n = len(KNOBS[0][2]) * len(KNOBS[0][4])
+        seeds = sorted({r["seed"] for r in table if r["knob"] == "time_step"} - {"mean"})
+        n = sum(1 for r in table if r["knob"] == "time_step" and r["seed"] != "mean")
         md += (f"\ntime step: {col} = {y0:.4g} + ({b:.4g} ± {e:.3g}) x fraction (weighted line "
                f"through the {n} passes): {100 * 0.1 * b / y0:+.1f} ± {100 * 0.1 * e / y0:.1f} % "
                f"of the zero-step value per 10 points of the "
                f"Rayleigh step, {abs(b) / e:.1f} standard errors from flat\n")
+        if len(seeds) > 2:
+            # the same line through each bin alone, relative to that bin's zero-step value: the
+            # spread of these slopes between bins is the error that holds whatever the rows'
+            # correlation (one number per independent packing)
+            rel = []
+            for sd in seeds:
+                bs, es, ys = trend(table, "time_step", col, sd)
+                rel.append(100 * 0.1 * bs / ys)
+                md += (f"  seed {sd}: {rel[-1]:+.1f} ± {100 * 0.1 * es / ys:.1f} % per 10 points "
+                       f"(its own line)\n")
+            m = sum(rel) / len(rel)
+            se = math.sqrt(sum((v - m) ** 2 for v in rel) / (len(rel) - 1) / len(rel))
+            md += (f"  between the {len(rel)} bins: {m:+.1f} ± {se:.1f} % per 10 points (mean, "
+                   f"std / sqrt(n) of the per-bin slopes), {abs(m) / se:.1f} standard errors "
+                   f"from flat\n")
     with open(os.path.join(CACHE, "table.md"), "w") as f:
         f.write(md)
     print(md)

@@ -2,7 +2,9 @@
 pywear.dem.tool_pass does not return: the wear input on the tool, per outer step.
 
 The layout is tool_pass's full bin (window=None): slabs of a saved bin (pywear.dem.SoilSource)
-laid from x = 0 with the bin's floor, sides and both end walls, the tool (tool-local nodes:
+laid from x = 0 with the bin's floor, sides and both end walls, each copy handed the contact
+springs it had in the bin as tool_pass does (SoilSource.hand_over; none with
+SoilSource(path, histories=False)), the tool (tool-local nodes:
 leading edge at x = 0, bottom at z = 0) started two radii before the soil, ``depth`` below the
 bed top, driven in +x.  After every outer step it reads the series row (force, contacts) and
 the tool's per-triangle ``contact_force_slip`` (N m, Sigma F_n |v_t| dt over that outer step,
@@ -41,8 +43,9 @@ def wear_pass(src, tool, speed, depth, travel, test_zone, time_step_fraction=0.1
     Returns a dict: draft_N, draft_err_N, wear_N (Sigma F_n slip per metre of travel),
     wear_err_N, contacts (CNSP), normal_N (Sigma F_n, from the normal impulse), slip_per_m
     (Sigma slip distance over the contacts per metre of travel), each with its error, rows,
-    particles, particle_steps, cpu_s (process time of the pass, setup included), wall_s, and
-    the per-row series."""
+    particles, particle_steps, histories (springs handed to the laid-out soil, each pair
+    counted from both ends; 0 when src was made with histories=False), cpu_s (process time
+    of the pass, setup included), wall_s, and the per-row series."""
     from pywear.scene import Scene
     cpu0, wall0 = time.process_time(), time.perf_counter()
     rmax = float(src.r.max())
@@ -50,6 +53,7 @@ def wear_pass(src, tool, speed, depth, travel, test_zone, time_step_fraction=0.1
     lx = start + travel + 2 * depth + 4 * rmax  # tool_pass's full-bin length
     ly = src.size[1]
     scene = Scene()
+    dem_params.setdefault("history_field", src.history_field)  # the copies' springs come in it
     scene.add_effect("dem", "dem", materials=src.soil, wall_material="65Mn",
                      walls=dem.box_walls(lx, ly, ends=True), duration=duration,
                      time_step_fraction=time_step_fraction, tool="tool", **dem_params)
@@ -58,7 +62,8 @@ def wear_pass(src, tool, speed, depth, travel, test_zone, time_step_fraction=0.1
     scene.surface("tool").set_motion((speed, 0, 0))
     xs, rs, ms = src.take(lx - 2 * rmax)
     xs[:, 0] += rmax  # no sphere crosses the end wall at x = 0
-    scene.particles.add(xs, rs, 0, src.particle_density)
+    ids = scene.particles.add(xs, rs, 0, src.particle_density)
+    handed = src.hand_over(scene, src.last, ids)  # the springs each copy had in the bin
     scene.setup()
     nsteps = int(math.ceil(travel / speed / duration))
     wear_rows, normal_rows, slip_rows, psteps = [], [], [], 0.0
@@ -88,7 +93,7 @@ def wear_pass(src, tool, speed, depth, travel, test_zone, time_step_fraction=0.1
     out = dict(draft_N=d, draft_err_N=de, draft_rho=drho, wear_N=w, wear_err_N=we,
                wear_rho=wrho, contacts=c, contacts_err=ce, normal_N=fn, normal_err_N=fne,
                slip_per_m=sl, slip_per_m_err=sle, rows=int(test.sum()),
-               particles=len(rs), particle_steps=psteps,
+               particles=len(rs), particle_steps=psteps, histories=handed,
                substep_s=float(row["substep"][-1]), rayleigh_s=float(row["rayleigh_step"][-1]),
                cpu_s=time.process_time() - cpu0, wall_s=time.perf_counter() - wall0,
                x=x_mid, draft_series=draft, wear_series=wear)

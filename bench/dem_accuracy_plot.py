@@ -1,6 +1,6 @@
 """The plot of bench/dem_accuracy.py: per knob, the draft's and the wear rate's deviation from
-the finest setting (%) against the CPU time of one pass (s, log), with bars of +-2 standard
-errors (inside them the deviation is noise).  Where a knob ran on several bins the points are
+the finest setting (%) against the CPU time of one pass (process time, s, log), with bars of
++-2 standard errors (inside them the deviation is noise).  Where a knob ran on several bins the points are
 their mean.  Plain SVG via bench/svg_plot.py.
 
 usage: dem_accuracy_plot.py docs/dem_accuracy.csv out.svg   (re-plots a written CSV)
@@ -47,7 +47,7 @@ def panel(rows, knob, ox, oy):
     def Y(v):
         return ax.Y(min(max(v, lo), hi))
 
-    out = ax.frame(TITLES.get(knob, knob), "CPU time of one pass, s",
+    out = ax.frame(TITLES.get(knob, knob), "CPU s per pass (process time, one thread)",
                    "deviation from the finest (%)")
     out.append(f'<line x1="{ax.X(10.0 ** ax.x0):.1f}" x2="{ax.X(10.0 ** ax.x1):.1f}" '
                f'y1="{ax.Y(0):.1f}" y2="{ax.Y(0):.1f}" stroke="#888"/>')
@@ -74,7 +74,8 @@ def panel(rows, knob, ox, oy):
 
 
 def write(path, rows):
-    knobs = list(dict.fromkeys(r["knob"] for r in rows))
+    # the springs control changes no cost: it is in the table, not on a cost axis
+    knobs = [k for k in dict.fromkeys(r["knob"] for r in rows) if k in TITLES]
     cols = 2
     nrow = (len(knobs) + cols - 1) // cols
     parts = []
