@@ -573,7 +573,7 @@ class SoilSource:
         self.lap = 0      # passes over the interior started so far, minus one
         self.dropped = 0  # spheres left out at the seams of a wrap
         self.last = None  # (source index, lap) of each sphere of the latest take
-        self.handed = 0   # histories handed to copies (a pair counts once per end written)
+        self.handed = 0   # histories handed to copies (a pair counts once per row written)
         self.copy_id = np.full(len(self.r), -1, dtype=np.int64)  # id of each latest copy
         self.copy_lap = np.full(len(self.r), -1, dtype=np.int64)
 
@@ -656,13 +656,18 @@ class SoilSource:
         self.copy_lap[src] = lap
         if self.h_count == 0 or len(ids) == 0:
             return 0
+        # a pair with both copies in this call goes on the row of the one added first only
+        # (the plugin reads a pair from either end): from both ends a sphere with 9 contacts
+        # needed 2 + 7 x 9 = 65 field components, over the core's 64
+        pos = np.full(len(self.r), len(ids), dtype=np.int64)
+        pos[src] = np.arange(len(ids))
         slots = []
         for k in range(len(ids)):
             e = np.arange(self.h_start[src[k]], self.h_start[src[k] + 1])
             b = self.h_partner[e]
             wall = b < 0
             mate = np.zeros(len(b), dtype=bool)
-            mate[~wall] = self.copy_lap[b[~wall]] == lap[k]
+            mate[~wall] = (self.copy_lap[b[~wall]] == lap[k]) & (pos[b[~wall]] > k)
             e = e[wall | mate]
             part = np.where(self.h_partner[e] < 0, self.h_partner[e],
                             self.copy_id[np.maximum(self.h_partner[e], 0)])
