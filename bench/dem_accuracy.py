@@ -243,6 +243,11 @@ def main():
                 r = dict(one(cfg["s"], cfg["width"], cfg["bed"], cfg["frac"], cfg["springs"],
                              seed))
                 meta = source_bin(cfg["s"], cfg["width"], cfg["bed"], seed)[1]
+                # counted again from the layout: passes run before SoilSource.hand_over wrote a
+                # pair once (8aa988a, results bit-identical) counted its pairs from both ends
+                r["histories"] = dem_accuracy_pass.springs_handed(
+                    dem.SoilSource(source_bin(cfg["s"], cfg["width"], cfg["bed"], seed)[0],
+                                   histories=bool(cfg["springs"])), DEPTH, TRAVEL)
                 r.update(knob=knob, value=v, seed=seed, bed_height_mm=1e3 * meta["bed_height"],
                          insert_fraction=meta.get("insert_fraction", 0.25), **cfg)
                 per_seed.append(r)

@@ -35,6 +35,23 @@ def mean_err(v):
     return float(v.mean()), err, rho
 
 
+def full_bin_length(src, depth, travel):
+    """tool_pass's full-bin length (m): the tool starts two radii before the soil."""
+    rmax = float(src.r.max())
+    return -2 * rmax + travel + 2 * depth + 4 * rmax
+
+
+def springs_handed(src, depth, travel):
+    """The contact histories wear_pass hands to the soil it lays out from ``src`` (a fresh
+    SoilSource), counted by laying the soil out alone, without a run: one per row written."""
+    from pywear.scene import Scene
+    rmax = float(src.r.max())
+    with Scene() as scene:
+        xs, rs, _ = src.take(full_bin_length(src, depth, travel) - 2 * rmax)
+        ids = scene.particles.add(xs, rs, 0, src.particle_density)
+        return src.hand_over(scene, src.last, ids)
+
+
 def wear_pass(src, tool, speed, depth, travel, test_zone, time_step_fraction=0.15,
               duration=1e-3, **dem_params):
     """Drive ``tool`` = (nodes, tris) through soil from ``src`` (a SoilSource) at ``speed``
@@ -50,7 +67,7 @@ def wear_pass(src, tool, speed, depth, travel, test_zone, time_step_fraction=0.1
     cpu0, wall0 = time.process_time(), time.perf_counter()
     rmax = float(src.r.max())
     start = -2 * rmax
-    lx = start + travel + 2 * depth + 4 * rmax  # tool_pass's full-bin length
+    lx = full_bin_length(src, depth, travel)
     ly = src.size[1]
     scene = Scene()
     dem_params.setdefault("history_field", src.history_field)  # the copies' springs come in it
