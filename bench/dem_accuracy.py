@@ -19,7 +19,8 @@ The laid-out soil is handed the contact springs it had in the settled bin (SoilS
 histories, as tool_pass does); a control knob lays the base case out without them.  The time
 step is run on four settled bins (seeds 11-14: its wear trend is the study's strongest claim,
 and the spread of the four per-bin slopes gives the slope's error), the radius on two (11, 12),
-the springs control on four, the bin size on one (11); the table shows the mean over bins.
+the springs control on four, the bin size on two (11, 12); the table shows the mean over
+bins.
 Settled bins are built once per (s, width, depth, seed) and cached in out/dem_accuracy/ (not in
 git; a bin saved without contact histories is built again), as is each pass, one file per pass
 keyed by its settings and whether the springs were handed over (delete the folder to rerun).
@@ -77,8 +78,8 @@ if QUICK:
 else:
     KNOBS = [("time_step", "frac", [0.05, 0.1, 0.15, 0.2, 0.3, 0.4], 0.05, (11, 12, 13, 14)),
              ("radius", "s", [1.0, 1.5, 2.0, 3.0], 1.0, (11, 12)),
-             ("bin_width", "width", [2.0, 3.0, 4.0, 6.0], 6.0, (11,)),
-             ("bin_depth", "bed", [1.5, 2.0, 3.0], 3.0, (11,)),
+             ("bin_width", "width", [2.0, 3.0, 4.0, 6.0], 6.0, (11, 12)),
+             ("bin_depth", "bed", [1.5, 2.0, 3.0], 3.0, (11, 12)),
              ("springs", "springs", [1, 0], 1, (11, 12, 13, 14))]
 
 
@@ -198,6 +199,30 @@ def trend(table, knob, col, seed=None):
     return slope, math.sqrt(1 / sxx) * math.sqrt(max(chi2, 1.0)), y0
 
 
+def paired(table):
+    """For knobs run on three bins or more: each setting's deviation from the reference taken
+    bin by bin (the same packing on both sides), and the mean of those with its standard
+    error from their spread, std / sqrt(n), an error free of the row statistics."""
+    out = ""
+    for knob, _, values, ref_value, seeds in KNOBS:
+        rows = [r for r in table if r["knob"] == knob and r["seed"] != "mean"]
+        seeds = sorted({r["seed"] for r in rows})
+        if len(seeds) < 3:
+            continue
+        ref = {r["seed"]: r for r in rows if r["value"] == ref_value}
+        for v in values:
+            if v == ref_value:
+                continue
+            for col in ("draft_N", "wear_N"):
+                d = [100 * (r[col] / ref[r["seed"]][col] - 1) for r in rows if r["value"] == v]
+                m = sum(d) / len(d)
+                se = math.sqrt(sum((q - m) ** 2 for q in d) / (len(d) - 1) / len(d))
+                out += (f"\n{knob} {v:g} against {ref_value:g}, {col} bin by bin: "
+                        + ", ".join(f"{q:+.0f}" for q in d)
+                        + f" %; mean {m:+.1f} ± {se:.1f} % (spread between the {len(d)} bins)")
+    return out + "\n"
+
+
 def markdown(table):
     """The docs' table: one line per setting (the mean over bins where there are several)."""
     lines = ["| knob | value | spheres | tool width / d, depth / d | draft (N) | draft vs finest "
@@ -310,6 +335,7 @@ def main():
             md += (f"  between the {len(rel)} bins: {m:+.1f} ± {se:.1f} % per 10 points (mean, "
                    f"std / sqrt(n) of the per-bin slopes), {abs(m) / se:.1f} standard errors "
                    f"from flat\n")
+    md += paired(table)
     with open(os.path.join(CACHE, "table.md"), "w") as f:
         f.write(md)
     print(md)
