@@ -336,6 +336,51 @@ def test_a_saved_bin_laid_out_again_keeps_its_springs_and_stays_at_rest(small_bi
     assert lost >= 3 * kept
 
 
+def test_a_layout_writes_each_pair_once_so_a_sphere_with_ten_contacts_fits(tmp_path):
+    # A saved "bin" of eleven spheres: one touched by ten, five of them before it in x and five
+    # after, each pair saved on the partner's row as the plugin writes it.  Laid out again, a
+    # pair both of whose copies come in one call goes on one row only: from both ends the
+    # centre's row would need 2 + 7 x 10 = 72 components, over the core's 64 (a 96 mm bin of
+    # the seed's soil failed so, bench/dem_accuracy.py).
+    r = 0.0015
+    c = np.array([0.01, 0.01, 0.005])
+    k = np.arange(10)
+    dx = np.where(k % 2, 0.5, -0.5)  # five partners before the centre in x, five after
+    th = 2 * np.pi * k / 10
+    d = np.stack([dx, np.sqrt(1 - dx ** 2) * np.cos(th), np.sqrt(1 - dx ** 2) * np.sin(th)], 1)
+    x = np.vstack([c, c + 2 * r * d])
+    with pywear.Scene() as s:
+        ids = np.asarray(s.particles.add(x, r, 0, 2550.0))
+        rows = s.add_field("contact_history", "1", "particle", 9)
+        rows[:] = 0
+        ht = 1e-8 * (k[:, None] + 1) * np.array([1.0, -2.0, 3.0])  # seen from the partner
+        for q in range(10):
+            rows[q + 1, :] = [ids[q + 1], 1, ids[0], *ht[q], *(0.5 * ht[q])]
+        rows[0, :2] = [ids[0], 0]
+        s.text = ("[soil_bin]\nsoil = \"seed001_soil\"\nsize = [0.02, 0.02, 0.01]\nseed = 1\n"
+                  "bed_height = 0.008\nparticle_density = 2550\n")
+        s.save(str(tmp_path / "star.h5"))
+    src = dem.SoilSource(tmp_path / "star.h5", margin=0)
+    xs, rs, _ = src.take(0.02)
+    with pywear.Scene() as s:
+        new = np.asarray(s.particles.add(xs, rs, 0, 2550.0))
+        assert src.hand_over(s, src.last, new) == 10  # each pair once
+        out = np.array(s.field("contact_history"))
+    # which saved sphere each copy is (the copies keep the saved positions: margin 0)
+    was = np.array([int(np.argmin(np.linalg.norm(x - p, axis=1))) for p in xs])
+    seen = {}
+    for row in out:
+        for q in range(int(row[1])):
+            a, b = int(was[list(new).index(int(row[0]))]), int(was[list(new).index(
+                int(row[2 + 7 * q]))])
+            seen[frozenset((a, b))] = (a, row[3 + 7 * q: 6 + 7 * q])
+    assert set(seen) == {frozenset((0, q)) for q in range(1, 11)}  # the ten pairs, once each
+    for q in range(1, 11):  # the spring as seen from the row's sphere: turned on the centre's
+        a, h = seen[frozenset((0, q))]
+        assert np.array_equal(h, ht[q - 1] if a == q else -ht[q - 1])
+    assert out.shape[1] <= 64 and int(out[was.tolist().index(0), 1]) == 5  # those after it
+
+
 @needs_dem
 def test_history_field_of_the_wrong_shape_is_refused_with_its_name():
     with pywear.Scene() as s:
