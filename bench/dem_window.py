@@ -15,7 +15,12 @@ usage (from a build tree's environment, see docs/dem.md):
     ... nice -n 5 python bench/dem_window.py --histories [--runs "full bin;window + hold"]
         [--sources 12,13,13L] [--travel 0.12]   # the comparison with the contact histories
         carried into the layout (seeds 12 and 13 and a source twice as long, seed 13), rows
-        appended to docs/dem_window_histories.csv, plot docs/dem_window_histories.svg
+        appended to docs/dem_window_histories.csv, plot docs/dem_window_histories.svg; each
+        run against the full bin of its source and travel, and pooled over the sources of one
+        travel (the mean difference with its combined error)
+    ... nice -n 10 python bench/dem_window.py --histories --sources 11L,14L --travel 0.36 \
+        --runs "window + hold;full bin;full bin, sleep 2 x depth"   # the long comparison
+    Why sleeping at 2 x depth lowered CNSP at 120 mm: bench/dem_window_sleep.py.
 """
 import csv
 import math
@@ -161,6 +166,27 @@ def compare_and_plot(path):
             print(f"  seed {r['seed']}, {r['source_mm']} mm source, {key(r)[2]} mm travel, "
                   f"{r['label']}: {q} {a:.3g} vs {b:.3g}: {(a - b) / b:+.0%}, "
                   f"{(a - b) / se:+.2f} combined standard errors")
+    # pooled over the sources of one travel: the mean of the per-source differences (equal
+    # weights) with its error sqrt(sum of the combined variances) / n, the sources being
+    # independent bins
+    pooled = {}
+    for r in rows:
+        ref = full.get(key(r))
+        if ref is None or r is ref:
+            continue
+        for q, e in (("draft_N", "draft_err_blocks_N"), ("contacts", "contacts_err_blocks")):
+            pooled.setdefault((key(r)[2], r["label"], q), []).append(
+                (float(r[q]) - float(ref[q]), math.hypot(float(r[e]), float(ref[e])),
+                 float(ref[q])))
+    for (travel, label, q), d in sorted(pooled.items()):
+        if len(d) < 2:
+            continue
+        mean = sum(v[0] for v in d) / len(d)
+        err = math.sqrt(sum(v[1] ** 2 for v in d)) / len(d)
+        base = sum(v[2] for v in d) / len(d)
+        print(f"  pooled over {len(d)} sources, {travel} mm travel, {label}: {q} difference "
+              f"{mean:+.3g} ± {err:.2g} ({mean / base:+.0%} of the full bin's mean "
+              f"{base:.3g}), {mean / err:+.2f} combined standard errors")
     sources = sorted({key(r) for r in rows})
     print("| source | travel (mm) | run | draft (N) | CNSP | particle-steps | awake | dropped "
           "| CPU (s) | load |\n|---|---|---|---|---|---|---|---|---|---|")
