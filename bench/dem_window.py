@@ -48,9 +48,10 @@ DURATION = float(sys.argv[sys.argv.index("--duration") + 1]) if "--duration" in 
 def run(label, speed=1.5, window=None, histories=True, **kw):
     """One tool_pass on SRC; its row (printed)."""
     src = dem.SoilSource(SRC, histories=histories)
+    duration = kw.pop("duration", DURATION)
     t = time.perf_counter()
     cpu = time.process_time()
-    r = dem.tool_pass(src, TOOL, speed, DEPTH, TRAVEL, window=window, duration=DURATION, **kw)
+    r = dem.tool_pass(src, TOOL, speed, DEPTH, TRAVEL, window=window, duration=duration, **kw)
     wall = time.perf_counter() - t
     cpu = time.process_time() - cpu
     # the standard error from means of blocks of 4 rows (4 ms, longer than the draft's
@@ -72,7 +73,7 @@ def run(label, speed=1.5, window=None, histories=True, **kw):
                handed=r.histories,
                hold_distance=kw.get("hold_distance", max(0.0, window[1] - 6 * float(src.r.max()))
                                     if window else 0),
-               vertical_N=r.vertical, vertical_err_N=r.vertical_err)
+               vertical_N=r.vertical, vertical_err_N=r.vertical_err, duration_ms=duration * 1e3)
     print(", ".join(f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}"
                     for k, v in row.items()), flush=True)
     return row
@@ -110,6 +111,11 @@ RUNS = {  # label: tool_pass keyword arguments (window: 40 mm behind, 60 mm ahea
     "window + hold": dict(window=(0.04, 0.06), sleep_distance=2 * DEPTH),
     "full bin, sleep 3 x depth": dict(sleep_distance=3 * DEPTH),
     "window + hold, sleep 3 x depth": dict(window=(0.04, 0.06), sleep_distance=3 * DEPTH),
+    # a touched sleeper wakes at the next outer step: half the step, half the lag
+    # (bench/dem_window_sleep.py; rows without duration_ms in the CSV are 1 ms)
+    "window + hold, 0.5 ms steps": dict(window=(0.04, 0.06), sleep_distance=2 * DEPTH,
+                                        duration=5e-4),
+    "full bin, sleep 2 x depth, 0.5 ms steps": dict(sleep_distance=2 * DEPTH, duration=5e-4),
 }
 
 

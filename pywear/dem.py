@@ -781,7 +781,7 @@ class ToolPass:
                 f"particle-steps ({self.awake_steps:.3g} awake), max {self.max_particles} particles>")
 
 
-def tool_pass(source, tool, speed, depth, travel, zones=None, window=None, duration=1e-3,
+def tool_pass(source, tool, speed, depth, travel, zones=None, window=None, duration=5e-4,
               start=None, time_step_fraction=0.15, wall_material="65Mn",
               **dem_params):
     """Drive ``tool`` = (nodes, tris) (tool-local: leading edge at x = 0, bottom at z = 0,
@@ -798,8 +798,10 @@ def tool_pass(source, tool, speed, depth, travel, zones=None, window=None, durat
     the study is in docs/dem.md): the front sleeps, so each new slab continues a still
     packing, and its last three diameters are held (default hold_distance = ahead - 3
     diameters; 0: not held), so the cut face does not slump.  duration: the outer step (s); a sleeper touched by a moving particle wakes at the
-    next outer step, and with 2.5 ms steps that lag raised the draft (docs/dem.md), with 1 ms
-    it did not.  Keyword arguments go to the dem effect (sleep_distance, rolling, ...).
+    next outer step, so the step is the sleepers' lag: with 2.5 ms steps it raised the draft,
+    with 1 ms it lowered CNSP and the draft at 2 depths (-14 %, -19 % at 120 mm on seed 13),
+    with 0.5 ms it did not (+2 %, +3 %) at the same CPU time (docs/dem.md).  Keyword
+    arguments go to the dem effect (sleep_distance, rolling, ...).
     zones: a Zones (default: thirds of the travel), on the tool's leading-edge x.
     Returns a ToolPass."""
     import time as _time

@@ -214,6 +214,24 @@ def test_moving_window_keeps_the_particle_count_bounded_and_accounts_for_every_p
     assert r.draft > 0  # the soil resists the plate
 
 
+@needs_dem
+def test_tool_pass_outer_step_is_half_a_millisecond_unless_given(small_bin):
+    # the outer step is the sleepers' lag (a touched sleeper wakes at the next one): with 1 ms
+    # sleeping at 2 depths lowered CNSP by 14 % and the draft by 19 % at 120 mm on seed 13
+    # (3-replica means, 4.1 and 2.8 errors), with 0.5 ms they stayed within 3 % (docs/dem.md)
+    src = dem.SoilSource(small_bin.path)
+    zones = dem.Zones(0, 0.001)  # the default thirds of 3 mm would start before the soil
+    r = dem.tool_pass(src, dem.plate(0.008, 0.02, 45), speed=1.5, depth=0.008, travel=0.003,
+                      window=(0.025, 0.03), zones=zones)
+    # 2 ms of travel in 0.5 ms steps; the time is a sum of whole substeps, so equal to
+    # k x 0.5 ms to rounding (1e-9 relative)
+    assert len(r.time) == 4
+    assert np.allclose(np.diff(r.time), 5e-4, rtol=1e-9, atol=0)
+    r = dem.tool_pass(src, dem.plate(0.008, 0.02, 45), speed=1.5, depth=0.008, travel=0.003,
+                      window=(0.025, 0.03), zones=zones, duration=1e-3)
+    assert len(r.time) == 2  # a given step is used
+
+
 def _held_by_friction(field=None, order=1):
     """Two spheres stacked on a floor under a sideways pull (gravity tilted by atan(0.25),
     below sliding, 0.54, and rolling, 0.3, friction of the soil): they are held by their
