@@ -54,12 +54,14 @@ def run(label, speed=1.5, window=None, histories=True, **kw):
     r = dem.tool_pass(src, TOOL, speed, DEPTH, TRAVEL, window=window, duration=duration, **kw)
     wall = time.perf_counter() - t
     cpu = time.process_time() - cpu
-    # the standard error from means of blocks of 4 rows (4 ms, longer than the draft's
-    # correlation time): std / sqrt(rows) treats correlated rows as independent
+    # the standard error from means of 4 ms blocks of rows (longer than the draft's
+    # correlation time): std / sqrt(rows) treats correlated rows as independent.  (The rows
+    # of docs/dem_window_histories.csv with 0.5 ms steps were made with 4-row, 2 ms blocks.)
     blocks = []
+    b = max(1, round(4e-3 / duration))
     for series in (r.draft_series, r.contacts_series):
         v = series[r.zone == 1]
-        v = v[:len(v) // 4 * 4].reshape(-1, 4).mean(axis=1)
+        v = v[:len(v) // b * b].reshape(-1, b).mean(axis=1)
         blocks.append(float(v.std(ddof=1) / math.sqrt(len(v))) if len(v) > 1 else float("nan"))
     row = dict(label=label, speed=speed, window="" if window is None else
                f"{window[0]:g}/{window[1]:g}", sleep_distance=kw.get("sleep_distance",

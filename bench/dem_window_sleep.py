@@ -60,9 +60,11 @@ def source(spec):
     return seed, lx, path
 
 
-def block_err(v):
-    """Standard error from means of 4-row blocks (as bench/dem_window.py)."""
-    v = v[:len(v) // 4 * 4].reshape(-1, 4).mean(axis=1)
+def block_err(v, duration=1e-3):
+    """Standard error from means of 4 ms blocks of rows (as bench/dem_window.py; the rows of
+    docs/dem_window_sleep.csv with 0.5 ms steps were made with 4-row, 2 ms blocks)."""
+    b = max(1, round(4e-3 / duration))
+    v = v[:len(v) // b * b].reshape(-1, b).mean(axis=1)
     return float(v.std(ddof=1) / math.sqrt(len(v))) if len(v) > 1 else float("nan")
 
 
@@ -200,8 +202,10 @@ def one(label, start, seed, lx, path, relax=0.0, **kw):
     row = dict(seed=seed, source_mm=round(lx * 1e3), travel_mm=round(dw.TRAVEL * 1e3),
                label=label + (f", relaxed {relax * 1e3:g} ms" if relax else ""),
                start_mm=round(start * 1e3, 3), duration_ms=dw.DURATION * 1e3,
-               draft_N=r.draft, draft_err_blocks_N=block_err(r.draft_series[r.zone == 1]),
-               contacts=r.contacts, contacts_err_blocks=block_err(r.contacts_series[r.zone == 1]),
+               draft_N=r.draft,
+               draft_err_blocks_N=block_err(r.draft_series[r.zone == 1], dw.DURATION),
+               contacts=r.contacts,
+               contacts_err_blocks=block_err(r.contacts_series[r.zone == 1], dw.DURATION),
                awake_share=r.awake_steps / r.particle_steps, dropped=r.dropped,
                cpu_s=time.process_time() - cpu, load=os.getloadavg()[0])
     print(", ".join(f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}"
@@ -254,8 +258,11 @@ def summary(path):
         print(f"| seed {key[0]}, {key[1]} mm | {key[2]} | {key[3]} | {len(g)} | "
               + " | ".join(f"{m:.2f} ± {se:.2f} ({sd:.2f}; {oe:.2f})" for m, se, sd, oe in out)
               + " |")
+    # without sleeping the outer step only sets how often the series is written: a full bin
+    # at any step is the reference of its source
+    refs = {k[:2]: v for k, v in stats.items() if k[3] == "full bin"}
     for key, st in stats.items():
-        ref = stats.get(key[:3] + ("full bin",))
+        ref = refs.get(key[:2])
         if ref is None or key[3] == "full bin":
             continue
         for name, a, b in (("draft", st[0], ref[0]), ("CNSP", st[1], ref[1])):

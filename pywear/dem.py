@@ -800,7 +800,7 @@ def tool_pass(source, tool, speed, depth, travel, zones=None, window=None, durat
     diameters; 0: not held), so the cut face does not slump.  duration: the outer step (s); a sleeper touched by a moving particle wakes at the
     next outer step, so the step is the sleepers' lag: with 2.5 ms steps it raised the draft,
     with 1 ms it lowered CNSP and the draft at 2 depths (-14 %, -19 % at 120 mm on seed 13),
-    with 0.5 ms it did not (+2 %, +3 %) at the same CPU time (docs/dem.md).  Keyword
+    with 0.5 ms it did not (+3 %, +3 %) at the same CPU time (docs/dem.md).  Keyword
     arguments go to the dem effect (sleep_distance, rolling, ...).
     zones: a Zones (default: thirds of the travel), on the tool's leading-edge x.
     Returns a ToolPass."""
