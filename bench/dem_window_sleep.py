@@ -23,7 +23,8 @@ Same scene as bench/dem_window.py --histories (seed 13's 60 mm source, 16 x 30 m
     after setup): the laid-out soil settles for T s before the tool enters (a test of what
     the layout's unsettled seams do to the comparison).  --first k: start at replica k.
 Options: --duration (s), --wake-speed (m/s), --sleep (sleep_distance in depths), --source.
-Rows appended to docs/dem_window_sleep.csv.
+Rows appended to docs/dem_window_sleep.csv; --summary prints the table of replica means and
+draws docs/dem_window_sleep.svg (draft and CNSP against the outer step) from it.
 
 usage: PYTHONPATH=build WEAR_DATA_PATH=data WEAR_PLUGIN_PATH=build/plugins/dem \
     nice -n 10 python bench/dem_window_sleep.py --replicas 4
@@ -38,6 +39,7 @@ import time
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import dem_svg  # noqa: E402
 import dem_window as dw  # noqa: E402  (the study's scene, runs and block errors)
 from pywear import dem  # noqa: E402
 from pywear import scene as scene_mod  # noqa: E402
@@ -233,6 +235,7 @@ def replicas(K):
                     w.writeheader()
                 w.writerow(rows[-1])
     summary(OUT)
+    plot(OUT)
 
 
 def summary(path):
@@ -270,6 +273,37 @@ def summary(path):
             print(f"  {key[3]} ({key[2]} ms): {name} {a[0]:.2f} vs {b[0]:.2f}: "
                   f"{(a[0] - b[0]) / b[0]:+.0%}, {(a[0] - b[0]) / se:+.1f} combined errors of "
                   f"the means")
+
+
+def plot(path):
+    """docs/dem_window_sleep.svg: draft and CNSP (replica means ± their standard errors)
+    against the outer step, per run and source; the full bin (no sleeping: the step does not
+    matter) drawn at both steps."""
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    groups = {}
+    for r in rows:
+        groups.setdefault((r["source_mm"], r["label"]), {}).setdefault(
+            float(r["duration_ms"]), []).append(r)
+    steps = sorted({float(r["duration_ms"]) for r in rows})
+    panels = []
+    for q, title in (("draft_N", "test-zone draft (N)"), ("contacts", "test-zone CNSP")):
+        series = []
+        for (src, label), by in groups.items():
+            if "relaxed" in label:
+                continue
+            pts = []
+            for d in steps if label == "full bin" else sorted(by):
+                g = by.get(d) or next(iter(by.values()))
+                v = np.array([float(r[q]) for r in g])
+                err = float(v.std(ddof=1) / math.sqrt(len(v))) if len(v) > 1 else 0.0
+                pts.append((d, float(v.mean()), err))
+            series.append((f"{label}, {src} mm source", pts))
+        panels.append(dict(series=series, title=title + ", seed 13, 120 mm travel",
+                           xlabel="outer step (ms)", ylabel=title))
+    out = os.path.join(os.path.dirname(path), "dem_window_sleep.svg")
+    dem_svg.write(out, panels)
+    print("wrote", out)
 
 
 def diagnose():
@@ -348,5 +382,6 @@ if __name__ == "__main__":
         layout()
     elif "--summary" in sys.argv:
         summary(OUT)
+        plot(OUT)
     else:
         diagnose()
