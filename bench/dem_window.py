@@ -41,7 +41,8 @@ DEPTH = 0.012 if not QUICK else 0.008
 TRAVEL = 0.12 if not QUICK else 0.06
 TOOL = dem.plate(0.016 if not QUICK else 0.01, 0.03, 45)
 # outer step (s): the committed docs/dem_window.csv and dem_window_seeds.csv were made with
-# 2.5 ms, before two fixes to sleeping (docs/dem.md); 1 ms is what tool_pass now uses
+# 2.5 ms, before two fixes to sleeping (docs/dem.md); the --histories rows with 1 ms (kept
+# here so that they compare); tool_pass's default is now 0.5 ms (runs named '0.5 ms steps')
 DURATION = float(sys.argv[sys.argv.index("--duration") + 1]) if "--duration" in sys.argv else 1e-3
 
 
