@@ -15,7 +15,12 @@ usage (from a build tree's environment, see docs/dem.md):
     ... nice -n 5 python bench/dem_window.py --histories [--runs "full bin;window + hold"]
         [--sources 12,13,13L] [--travel 0.12]   # the comparison with the contact histories
         carried into the layout (seeds 12 and 13 and a source twice as long, seed 13), rows
-        appended to docs/dem_window_histories.csv, plot docs/dem_window_histories.svg
+        appended to docs/dem_window_histories.csv, plot docs/dem_window_histories.svg; each
+        run against the full bin of its source and travel, and pooled over the sources of one
+        travel (the mean difference with its combined error)
+    ... nice -n 10 python bench/dem_window.py --histories --sources 11L,14L --travel 0.36 \
+        --runs "window + hold;full bin;full bin, sleep 2 x depth"   # the long comparison
+    Why sleeping at 2 x depth lowered CNSP at 120 mm: bench/dem_window_sleep.py.
 """
 import csv
 import math
@@ -36,24 +41,28 @@ DEPTH = 0.012 if not QUICK else 0.008
 TRAVEL = 0.12 if not QUICK else 0.06
 TOOL = dem.plate(0.016 if not QUICK else 0.01, 0.03, 45)
 # outer step (s): the committed docs/dem_window.csv and dem_window_seeds.csv were made with
-# 2.5 ms, before two fixes to sleeping (docs/dem.md); 1 ms is what tool_pass now uses
+# 2.5 ms, before two fixes to sleeping (docs/dem.md); the --histories rows with 1 ms (kept
+# here so that they compare); tool_pass's default is now 0.5 ms (runs named '0.5 ms steps')
 DURATION = float(sys.argv[sys.argv.index("--duration") + 1]) if "--duration" in sys.argv else 1e-3
 
 
 def run(label, speed=1.5, window=None, histories=True, **kw):
     """One tool_pass on SRC; its row (printed)."""
     src = dem.SoilSource(SRC, histories=histories)
+    duration = kw.pop("duration", DURATION)
     t = time.perf_counter()
     cpu = time.process_time()
-    r = dem.tool_pass(src, TOOL, speed, DEPTH, TRAVEL, window=window, duration=DURATION, **kw)
+    r = dem.tool_pass(src, TOOL, speed, DEPTH, TRAVEL, window=window, duration=duration, **kw)
     wall = time.perf_counter() - t
     cpu = time.process_time() - cpu
-    # the standard error from means of blocks of 4 rows (4 ms, longer than the draft's
-    # correlation time): std / sqrt(rows) treats correlated rows as independent
+    # the standard error from means of 4 ms blocks of rows (longer than the draft's
+    # correlation time): std / sqrt(rows) treats correlated rows as independent.  (The rows
+    # of docs/dem_window_histories.csv with 0.5 ms steps were made with 4-row, 2 ms blocks.)
     blocks = []
+    b = max(1, round(4e-3 / duration))
     for series in (r.draft_series, r.contacts_series):
         v = series[r.zone == 1]
-        v = v[:len(v) // 4 * 4].reshape(-1, 4).mean(axis=1)
+        v = v[:len(v) // b * b].reshape(-1, b).mean(axis=1)
         blocks.append(float(v.std(ddof=1) / math.sqrt(len(v))) if len(v) > 1 else float("nan"))
     row = dict(label=label, speed=speed, window="" if window is None else
                f"{window[0]:g}/{window[1]:g}", sleep_distance=kw.get("sleep_distance",
@@ -67,7 +76,7 @@ def run(label, speed=1.5, window=None, histories=True, **kw):
                handed=r.histories,
                hold_distance=kw.get("hold_distance", max(0.0, window[1] - 6 * float(src.r.max()))
                                     if window else 0),
-               vertical_N=r.vertical, vertical_err_N=r.vertical_err)
+               vertical_N=r.vertical, vertical_err_N=r.vertical_err, duration_ms=duration * 1e3)
     print(", ".join(f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}"
                     for k, v in row.items()), flush=True)
     return row
@@ -105,6 +114,11 @@ RUNS = {  # label: tool_pass keyword arguments (window: 40 mm behind, 60 mm ahea
     "window + hold": dict(window=(0.04, 0.06), sleep_distance=2 * DEPTH),
     "full bin, sleep 3 x depth": dict(sleep_distance=3 * DEPTH),
     "window + hold, sleep 3 x depth": dict(window=(0.04, 0.06), sleep_distance=3 * DEPTH),
+    # a touched sleeper wakes at the next outer step: half the step, half the lag
+    # (bench/dem_window_sleep.py; rows without duration_ms in the CSV are 1 ms)
+    "window + hold, 0.5 ms steps": dict(window=(0.04, 0.06), sleep_distance=2 * DEPTH,
+                                        duration=5e-4),
+    "full bin, sleep 2 x depth, 0.5 ms steps": dict(sleep_distance=2 * DEPTH, duration=5e-4),
 }
 
 
@@ -161,6 +175,27 @@ def compare_and_plot(path):
             print(f"  seed {r['seed']}, {r['source_mm']} mm source, {key(r)[2]} mm travel, "
                   f"{r['label']}: {q} {a:.3g} vs {b:.3g}: {(a - b) / b:+.0%}, "
                   f"{(a - b) / se:+.2f} combined standard errors")
+    # pooled over the sources of one travel: the mean of the per-source differences (equal
+    # weights) with its error sqrt(sum of the combined variances) / n, the sources being
+    # independent bins
+    pooled = {}
+    for r in rows:
+        ref = full.get(key(r))
+        if ref is None or r is ref:
+            continue
+        for q, e in (("draft_N", "draft_err_blocks_N"), ("contacts", "contacts_err_blocks")):
+            pooled.setdefault((key(r)[2], r["label"], q), []).append(
+                (float(r[q]) - float(ref[q]), math.hypot(float(r[e]), float(ref[e])),
+                 float(ref[q])))
+    for (travel, label, q), d in sorted(pooled.items()):
+        if len(d) < 2:
+            continue
+        mean = sum(v[0] for v in d) / len(d)
+        err = math.sqrt(sum(v[1] ** 2 for v in d)) / len(d)
+        base = sum(v[2] for v in d) / len(d)
+        print(f"  pooled over {len(d)} sources, {travel} mm travel, {label}: {q} difference "
+              f"{mean:+.3g} ± {err:.2g} ({mean / base:+.0%} of the full bin's mean "
+              f"{base:.3g}), {mean / err:+.2f} combined standard errors")
     sources = sorted({key(r) for r in rows})
     print("| source | travel (mm) | run | draft (N) | CNSP | particle-steps | awake | dropped "
           "| CPU (s) | load |\n|---|---|---|---|---|---|---|---|---|---|")
