@@ -17,6 +17,7 @@
 #include <CGAL/AABB_tree.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -224,10 +225,15 @@ void quiet_cgal() {
 
 }  // namespace
 
-// Boundary nodes off the input surface by less than `tol` (m) are moved onto it; a move that
-// would make an adjacent tet non-positive is undone (that node keeps Mesh_3's position).
+// Boundary nodes off the input surface by more than 0 and less than `tol` (m) are moved onto
+// it; a move after which a tet at the node is not positive is undone (that node keeps Mesh_3's
+// position).  Undoing is repeated until every tet at a moved node is positive: an undo can turn
+// over a tet that passed before, when the tet's other moved node stays moved (a sliver whose
+// two off-surface nodes go opposite ways).  Each pass undoes at least one node and Mesh_3's
+// positions make every tet positive, so it ends.
 static void snap_boundary_nodes(const Tree &tree, const std::vector<int64_t> &btris,
-                                const int64_t *tets, int64_t ntets, double *xyz, double tol) {
+                                const int64_t *tets, int64_t ntets, double *xyz, double tol,
+                                RemeshVolReport *rep) {
   std::vector<int64_t> nodes(btris);
   std::sort(nodes.begin(), nodes.end());
   nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
@@ -243,23 +249,238 @@ static void snap_boundary_nodes(const Tree &tree, const std::vector<int64_t> &bt
       xyz[3 * v + 2] = q.z();
     }
   }
+  *rep = RemeshVolReport{0, 0, 0.0};
   if (moved.empty())
     return;
   auto pt = [&](int64_t v) { return Point(xyz[3 * v], xyz[3 * v + 1], xyz[3 * v + 2]); };
+  std::vector<int64_t> touched;  // tets with a moved node
   for (int64_t t = 0; t < ntets; t++) {
     const int64_t *c = tets + 4 * t;
-    bool touched = false;
     for (int k = 0; k < 4; k++)
-      touched |= moved.count(c[k]) > 0;
-    if (touched && CGAL::orientation(pt(c[0]), pt(c[1]), pt(c[2]), pt(c[3])) != CGAL::POSITIVE)
+      if (moved.count(c[k])) {
+        touched.push_back(t);
+        break;
+      }
+  }
+  std::map<int64_t, bool> undone;
+  for (bool again = true; again;) {
+    again = false;
+    for (int64_t t : touched) {
+      const int64_t *c = tets + 4 * t;
+      if (CGAL::orientation(pt(c[0]), pt(c[1]), pt(c[2]), pt(c[3])) == CGAL::POSITIVE)
+        continue;
       for (int k = 0; k < 4; k++) {
         auto it = moved.find(c[k]);
-        if (it != moved.end()) {
+        if (it != moved.end() && !undone[c[k]]) {
           xyz[3 * c[k]] = it->second.x();
           xyz[3 * c[k] + 1] = it->second.y();
           xyz[3 * c[k] + 2] = it->second.z();
+          undone[c[k]] = true;
+          again = true;
         }
       }
+    }
+  }
+  for (const auto &m : moved) {
+    auto u = undone.find(m.first);
+    if (u != undone.end() && u->second) {
+      rep->nundone++;
+    } else {
+      rep->nsnapped++;
+      rep->max_snap = std::max(
+          rep->max_snap, std::sqrt(CGAL::to_double(CGAL::squared_distance(m.second, pt(m.first)))));
+    }
+  }
+}
+
+extern "C" int remesh_snap_boundary_nodes(const RemeshSurf *surface, int64_t nbtris,
+                                          const int64_t *btris, int64_t nnodes, int64_t ntets,
+                                          const int64_t *tets, double *xyz, double tol,
+                                          RemeshVolReport *rep, char *msg, size_t msglen) {
+  quiet_cgal();
+  try {
+    if (!surface || surface->nt < 1 || !rep || nbtris < 0 || ntets < 0 || nnodes < 0 ||
+        (nbtris && !btris) || (ntets && !tets) || (nnodes && !xyz))
+      throw Failure{REMESH_ERR_ARGUMENT, "snap: a NULL or empty argument"};
+    if (!(tol > 0) || !std::isfinite(tol))
+      throw Failure{REMESH_ERR_RANGE, "snap: tol = " + std::to_string(tol) +
+                                        " m must be positive and finite"};
+    for (int64_t i = 0; i < 3 * nbtris; i++)
+      if (btris[i] < 0 || btris[i] >= nnodes)
+        throw Failure{REMESH_ERR_RANGE, "snap: boundary triangle " + std::to_string(i / 3) +
+                                          " has node " + std::to_string(btris[i]) +
+                                          ", outside 0.." + std::to_string(nnodes - 1)};
+    for (int64_t i = 0; i < 4 * ntets; i++)
+      if (tets[i] < 0 || tets[i] >= nnodes)
+        throw Failure{REMESH_ERR_RANGE, "snap: tet " + std::to_string(i / 4) + " has node " +
+                                          std::to_string(tets[i]) + ", outside 0.." +
+                                          std::to_string(nnodes - 1)};
+    Mesh sm;
+    for (int64_t i = 0; i < surface->nv; i++)
+      sm.add_vertex(Point(surface->xyz[3 * i], surface->xyz[3 * i + 1], surface->xyz[3 * i + 2]));
+    for (int64_t t = 0; t < surface->nt; t++) {
+      const int64_t *c = surface->tris + 3 * t;
+      for (int k = 0; k < 3; k++)
+        if (c[k] < 0 || c[k] >= surface->nv)
+          throw Failure{REMESH_ERR_MESH, "snap: surface triangle " + std::to_string(t) +
+                                           " has a node out of range"};
+      if (sm.add_face(V((Mesh::size_type)c[0]), V((Mesh::size_type)c[1]),
+                      V((Mesh::size_type)c[2])) == Mesh::null_face())
+        throw Failure{REMESH_ERR_MESH, "snap: surface triangle " + std::to_string(t) +
+                                         " makes the surface non-manifold"};
+    }
+    Tree tree(faces(sm).first, faces(sm).second, sm);
+    tree.accelerate_distance_queries();
+    std::vector<int64_t> b(btris, btris + 3 * nbtris);
+    snap_boundary_nodes(tree, b, tets, ntets, xyz, tol, rep);
+    msg[0] = 0;
+    return REMESH_OK;
+  } catch (const Failure &f) {
+    std::snprintf(msg, msglen, "%s", f.what.c_str());
+    return f.status;
+  } catch (const std::bad_alloc &) {
+    std::snprintf(msg, msglen, "out of memory in the boundary snap");
+    return REMESH_ERR_MEMORY;
+  } catch (const std::exception &e) {
+    return fail_exception(e.what(), msg, msglen);
+  } catch (...) {
+    return fail_exception("unknown exception", msg, msglen);
+  }
+}
+
+extern "C" int remesh_kept_cells_boundary(int64_t nnodes, const double *xyz,
+                                          const unsigned char *volume_node, int64_t ncells,
+                                          const int64_t *cells, int64_t not_surface,
+                                          int64_t *nbtris, int64_t **btris, char *msg,
+                                          size_t msglen) {
+  *nbtris = 0;
+  *btris = NULL;
+  try {
+    if (nnodes < 4 || ncells < 1 || !xyz || !cells)
+      throw Failure{REMESH_ERR_ARGUMENT, "kept cells: fewer than 4 nodes or no cell"};
+    for (int64_t i = 0; i < 4 * ncells; i++)
+      if (cells[i] < 0 || cells[i] >= nnodes)
+        throw Failure{REMESH_ERR_RANGE, "kept cells: cell " + std::to_string(i / 4) +
+                                          " has node " + std::to_string(cells[i]) +
+                                          ", outside 0.." + std::to_string(nnodes - 1)};
+    auto pt = [&](int64_t v) { return Point(xyz[3 * v], xyz[3 * v + 1], xyz[3 * v + 2]); };
+    // every face by its sorted nodes; a key that occurs once is a face of exactly one cell
+    std::vector<std::array<int64_t, 4>> keys((size_t)(4 * ncells));
+    for (int64_t c = 0; c < ncells; c++)
+      for (int i = 0; i < 4; i++) {
+        std::array<int64_t, 4> &k = keys[(size_t)(4 * c + i)];
+        for (int m = 0, j = 0; m < 4; m++)
+          if (m != i)
+            k[(size_t)j++] = cells[4 * c + m];
+        std::sort(k.begin(), k.begin() + 3);
+        k[3] = 4 * c + i;
+      }
+    std::sort(keys.begin(), keys.end());
+    std::vector<char> once((size_t)(4 * ncells), 0);
+    for (size_t a = 0; a < keys.size();) {
+      size_t b = a + 1;
+      while (b < keys.size() && std::equal(keys[a].begin(), keys[a].begin() + 3, keys[b].begin()))
+        b++;
+      if (b - a == 1)
+        once[(size_t)keys[a][3]] = 1;
+      a = b;
+    }
+    std::vector<int64_t> out;
+    int64_t bad_faces = 0, first_bad = -1;
+    std::vector<char> counted((size_t)nnodes, 0);
+    int64_t inner_nodes = 0;
+    for (int64_t c = 0; c < ncells; c++)
+      for (int i = 0; i < 4; i++) {
+        if (!once[(size_t)(4 * c + i)])
+          continue;
+        int64_t v[3];
+        for (int m = 0, j = 0; m < 4; m++)
+          if (m != i)
+            v[j++] = cells[4 * c + m];
+        if (CGAL::orientation(pt(v[0]), pt(v[1]), pt(v[2]), pt(cells[4 * c + i])) ==
+            CGAL::POSITIVE)  // the inner node on the normal's side
+          std::swap(v[1], v[2]);
+        bool inner = false;
+        for (int k = 0; k < 3; k++) {
+          out.push_back(v[k]);
+          if (volume_node && volume_node[v[k]]) {
+            inner = true;
+            if (!counted[(size_t)v[k]]) {
+              counted[(size_t)v[k]] = 1;
+              inner_nodes++;
+            }
+          }
+        }
+        if (inner && bad_faces++ == 0)
+          first_bad = (int64_t)out.size() / 3 - 1;
+      }
+    auto centroid = [&](int64_t f) {
+      Point g = CGAL::centroid(pt(out[(size_t)(3 * f)]), pt(out[(size_t)(3 * f + 1)]),
+                               pt(out[(size_t)(3 * f + 2)]));
+      char at[96];
+      std::snprintf(at, sizeof at, "(%.6g, %.6g, %.6g) m", g.x(), g.y(), g.z());
+      return std::string(at);
+    };
+    if (bad_faces > 0)
+      throw Failure{REMESH_ERR_MESH,
+                    "Mesh_3's kept tets have " + std::to_string(bad_faces) +
+                        " boundary face(s) with " + std::to_string(inner_nodes) +
+                        " node(s) inside the volume" +
+                        (not_surface >= 0 ? " (" + std::to_string(not_surface) +
+                                                " boundary face(s) outside its surface)"
+                                          : std::string()) +
+                        ", the first near " + centroid(first_bad) +
+                        ": the boundary would leave the input surface (try another "
+                        "target_edge or seed)"};
+    // closed and manifold: faces of exactly one cell pair every edge (a 2-cycle), but cells
+    // that meet along an edge only put it in four faces
+    const int64_t nf = (int64_t)out.size() / 3;
+    std::vector<std::array<int64_t, 3>> edges((size_t)(3 * nf));
+    for (int64_t f = 0; f < nf; f++)
+      for (int k = 0; k < 3; k++) {
+        int64_t a = out[(size_t)(3 * f + k)], b = out[(size_t)(3 * f + (k + 1) % 3)];
+        edges[(size_t)(3 * f + k)] = {std::min(a, b), std::max(a, b), f};
+      }
+    std::sort(edges.begin(), edges.end());
+    int64_t bad_edges = 0, bad_face = -1;
+    double where[3] = {0, 0, 0};
+    for (size_t a = 0; a < edges.size();) {
+      size_t b = a + 1;
+      while (b < edges.size() && edges[b][0] == edges[a][0] && edges[b][1] == edges[a][1])
+        b++;
+      if (b - a != 2 && bad_edges++ == 0) {
+        bad_face = edges[a][2];
+        for (int k = 0; k < 3; k++)
+          where[k] = 0.5 * (xyz[3 * edges[a][0] + k] + xyz[3 * edges[a][1] + k]);
+      }
+      a = b;
+    }
+    if (bad_edges > 0) {
+      char at[128];
+      std::snprintf(at, sizeof at, "(%.6g, %.6g, %.6g) m (boundary face %lld)", where[0],
+                    where[1], where[2], (long long)bad_face);
+      throw Failure{REMESH_ERR_MESH, "the boundary of Mesh_3's kept tets is not a closed "
+                                     "manifold surface: " +
+                                         std::to_string(bad_edges) +
+                                         " edge(s) not in exactly two boundary faces (tets "
+                                         "meeting along an edge only), the first at " +
+                                         std::string(at) + " (try another target_edge or seed)"};
+    }
+    *btris = static_cast<int64_t *>(std::malloc(sizeof(int64_t) * out.size() + 1));
+    if (!*btris)
+      throw std::bad_alloc();
+    std::memcpy(*btris, out.data(), sizeof(int64_t) * out.size());
+    *nbtris = nf;
+    msg[0] = 0;
+    return REMESH_OK;
+  } catch (const Failure &f) {
+    std::snprintf(msg, msglen, "%s", f.what.c_str());
+    return f.status;
+  } catch (const std::bad_alloc &) {
+    std::snprintf(msg, msglen, "out of memory for the boundary of the kept tets");
+    return REMESH_ERR_MEMORY;
+  } catch (const std::exception &e) {
+    return fail_exception(e.what(), msg, msglen);
   }
 }
 
@@ -274,6 +495,18 @@ extern "C" int cgal_tetrahedralise_graded(const RemeshSurf *in, const RemeshVolO
                                           const RemeshGrading *grading, int64_t *nnodes,
                                           double **xyz, int64_t *ntets, int64_t **tets,
                                           RemeshSurf *boundary, char *msg, size_t msglen) {
+  return cgal_tetrahedralise_report(in, opt, grading, nnodes, xyz, ntets, tets, boundary, NULL,
+                                    msg, msglen);
+}
+
+extern "C" int cgal_tetrahedralise_report(const RemeshSurf *in, const RemeshVolOptions *opt,
+                                          const RemeshGrading *grading, int64_t *nnodes,
+                                          double **xyz, int64_t *ntets, int64_t **tets,
+                                          RemeshSurf *boundary, RemeshVolReport *rep, char *msg,
+                                          size_t msglen) {
+  RemeshVolReport snapped{0, 0, 0.0};
+  if (rep)
+    *rep = snapped;
   *nnodes = *ntets = 0;
   *xyz = NULL;
   *tets = NULL;
@@ -389,10 +622,11 @@ extern "C" int cgal_tetrahedralise_graded(const RemeshSurf *in, const RemeshVolO
     otets = static_cast<int64_t *>(std::malloc(sizeof(int64_t) * 4 * (size_t)nc));
     if (!otets)
       throw std::bad_alloc();
+    std::vector<int64_t> cells((size_t)(4 * nc));  // Mesh_3's vertex order, for the boundary
     int64_t t = 0;
     for (auto c = c3t3.cells_in_complex_begin(); c != c3t3.cells_in_complex_end(); ++c, ++t) {
       for (int k = 0; k < 4; k++)
-        otets[4 * t + k] = id(c->vertex(k));
+        cells[(size_t)(4 * t + k)] = otets[4 * t + k] = id(c->vertex(k));
       const Point &p0 = c->vertex(0)->point().point(), &p1 = c->vertex(1)->point().point(),
                   &p2 = c->vertex(2)->point().point(), &p3 = c->vertex(3)->point().point();
       if (CGAL::orientation(p0, p1, p2, p3) == CGAL::NEGATIVE)
@@ -400,50 +634,53 @@ extern "C" int cgal_tetrahedralise_graded(const RemeshSurf *in, const RemeshVolO
     }
     // The boundary is every face of exactly one kept cell (its neighbour across the face is
     // not in the complex), outward, with the region of the nearest input triangle: closed and
-    // consistent with the tets by construction.  Mesh_3's own surface facets (facets in
-    // complex) can disagree with its kept cells next to a flat tet on a rib wall (a facet
-    // between two kept cells, or a kept cell's face missing), which left boundary triangles
-    // that were not faces of exactly one tet.  Such a face lies on the input surface when its
-    // nodes do (Mesh_3 puts them there); one with a node inside the volume would not: refused.
+    // consistent with the tets (remesh_kept_cells_boundary refuses a non-manifold edge).
+    // Mesh_3's own surface facets (facets in complex) can disagree with its kept cells next to
+    // a flat tet on a rib wall (a facet between two kept cells, or a kept cell's face missing),
+    // which left boundary triangles that were not faces of exactly one tet.  Such a face lies
+    // on the input surface when its nodes do (Mesh_3 puts them there); one with a node inside
+    // the volume would not: refused.  The domain has one subdomain, so "the neighbour is not
+    // in the complex" and "the face belongs to one kept cell" are the same.
+    const int64_t nv = static_cast<int64_t>(order.size());
+    std::vector<unsigned char> volume_node((size_t)nv);
+    for (int64_t i = 0; i < nv; i++)
+      volume_node[(size_t)i] = order[(size_t)i]->in_dimension() == 3;
+    int64_t not_surface = 0;
+    for (auto it = c3t3.cells_in_complex_begin(); it != c3t3.cells_in_complex_end(); ++it)
+      for (int i = 0; i < 4; i++)
+        if (!c3t3.is_in_complex(it->neighbor(i)) && !c3t3.is_in_complex(it, i))
+          not_surface++;
+    std::vector<double> pts((size_t)(3 * nv));
+    for (int64_t i = 0; i < nv; i++) {
+      const Point &p = order[(size_t)i]->point().point();
+      pts[(size_t)(3 * i)] = p.x();
+      pts[(size_t)(3 * i + 1)] = p.y();
+      pts[(size_t)(3 * i + 2)] = p.z();
+    }
+    int64_t nb = 0, *bt = NULL;
+    char bmsg[512];
+    int brc = remesh_kept_cells_boundary(nv, pts.data(), volume_node.data(), nc, cells.data(),
+                                         not_surface, &nb, &bt, bmsg, sizeof bmsg);
+    if (brc == REMESH_ERR_MEMORY)
+      throw std::bad_alloc();
+    if (brc)
+      throw Failure{brc, bmsg};
+    std::vector<int64_t> btris(bt, bt + 3 * nb);
+    std::free(bt);
     auto reg = sm.add_property_map<F, int>("f:region", -1).first;
     for (F f : sm.faces())
       reg[f] = in->region[f.idx()];
     Tree tree(faces(sm).first, faces(sm).second, sm);
     tree.accelerate_distance_queries();
-    std::vector<int64_t> btris;
-    std::vector<int32_t> bregion;
-    int64_t not_surface = 0, inner_node = 0;
-    for (auto it = c3t3.cells_in_complex_begin(); it != c3t3.cells_in_complex_end(); ++it)
-      for (int i = 0; i < 4; i++) {
-        const Tr::Cell_handle c = it, n = c->neighbor(i);
-        if (c3t3.is_in_complex(n) && c3t3.subdomain_index(n) == c3t3.subdomain_index(c))
-          continue;
-        Vh v[3];
-        for (int k = 0, j = 0; k < 4; k++)
-          if (k != i)
-            v[j++] = c->vertex(k);
-        const Point &a = v[0]->point().point(), &b = v[1]->point().point(),
-                    &d = v[2]->point().point(), &inner = c->vertex(i)->point().point();
-        if (CGAL::orientation(a, b, d, inner) == CGAL::POSITIVE)  // inner on the normal's side
-          std::swap(v[1], v[2]);
-        if (!c3t3.is_in_complex(c, i))
-          not_surface++;
-        for (int k = 0; k < 3; k++) {
-          btris.push_back(id(v[k]));
-          inner_node += v[k]->in_dimension() == 3;
-        }
-        Point g = CGAL::centroid(a, b, d);
-        F near = tree.closest_point_and_primitive(g).second;
-        bregion.push_back(reg[near]);
-      }
-    if (inner_node > 0)
-      throw Failure{REMESH_ERR_MESH,
-                    "Mesh_3's kept tets have " + std::to_string(not_surface) +
-                        " boundary face(s) outside its surface, with " +
-                        std::to_string(inner_node) +
-                        " node(s) inside the volume: the boundary would leave the input surface "
-                        "(try another target_edge or seed)"};
-    const int64_t nv = static_cast<int64_t>(order.size());
+    std::vector<int32_t> bregion((size_t)nb);
+    for (int64_t f = 0; f < nb; f++) {
+      const double *a = &pts[(size_t)(3 * btris[(size_t)(3 * f)])];
+      const double *b = &pts[(size_t)(3 * btris[(size_t)(3 * f + 1)])];
+      const double *d = &pts[(size_t)(3 * btris[(size_t)(3 * f + 2)])];
+      Point g = CGAL::centroid(Point(a[0], a[1], a[2]), Point(b[0], b[1], b[2]),
+                               Point(d[0], d[1], d[2]));
+      bregion[(size_t)f] = reg[tree.closest_point_and_primitive(g).second];
+    }
     oxyz = static_cast<double *>(std::malloc(sizeof(double) * 3 * (size_t)nv));
     boundary->nt = static_cast<int64_t>(bregion.size());
     boundary->tris = static_cast<int64_t *>(std::malloc(sizeof(int64_t) * btris.size() + 1));
@@ -460,7 +697,9 @@ extern "C" int cgal_tetrahedralise_graded(const RemeshSurf *in, const RemeshVolO
     // (measured: 27 nm on one BRS design point at 12 mm): a boundary node off it by less than
     // 1e-5 of the facet size goes onto its closest input point, unless that would turn one of
     // its tets over.
-    snap_boundary_nodes(tree, btris, otets, nc, oxyz, 1e-5 * opt->facet_size);
+    snap_boundary_nodes(tree, btris, otets, nc, oxyz, 1e-5 * opt->facet_size, &snapped);
+    if (rep)
+      *rep = snapped;
     std::memcpy(boundary->tris, btris.data(), sizeof(int64_t) * btris.size());
     std::memcpy(boundary->region, bregion.data(), sizeof(int32_t) * bregion.size());
     boundary->nv = nv;

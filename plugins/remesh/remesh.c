@@ -523,7 +523,9 @@ static int remesh_step(WearEffect *e, void *state, WearScene *scene, double *adv
   vo.exude = wear_effect_bool(e, "exude");
   vo.seed = (uint32_t)wear_effect_int(e, "seed");
   int64_t nn = 0, nt = 0;
-  rc = cgal_tetrahedralise(tosurf, &vo, &nn, &nxyz, &nt, &ntets, &bnd, msg, sizeof msg);
+  RemeshVolReport vr = {0, 0, 0};
+  rc = cgal_tetrahedralise_report(tosurf, &vo, NULL, &nn, &nxyz, &nt, &ntets, &bnd, &vr, msg,
+                                  sizeof msg);
   if (rc == WEAR_ERR_MESH && vo.corner_angle < 180) {
     /* Mesh_3 5.5's edge protection can fail when many corners lie close together (a finely
      * faceted rim with every node kept); resample the curves between true corners instead */
@@ -532,7 +534,8 @@ static int remesh_step(WearEffect *e, void *state, WearScene *scene, double *adv
                     "corner_angle = %g deg (%s); retrying with corners only where curves meet",
                     vo.corner_angle, msg);
     vo.corner_angle = 180;
-    rc = cgal_tetrahedralise(tosurf, &vo, &nn, &nxyz, &nt, &ntets, &bnd, msg, sizeof msg);
+    rc = cgal_tetrahedralise_report(tosurf, &vo, NULL, &nn, &nxyz, &nt, &ntets, &bnd, &vr, msg,
+                                    sizeof msg);
   }
   if (rc) {
     rc = wear_effect_error(e, rc, "tetrahedralisation: %s", msg);
@@ -606,17 +609,25 @@ static int remesh_step(WearEffect *e, void *state, WearScene *scene, double *adv
       goto out;
     }
   }
-  double row[16] = {(double)wear_scene_step_count(scene), (double)nn, (double)nt, target,
+  double row[18] = {(double)wear_scene_step_count(scene), (double)nn, (double)nt, target,
                     q.min_dihedral_deg, re, q.max_aspect_ratio, vol_old, vol_new,
                     rep.feature_length_in, rep.feature_length_out, (double)nsnapped, max_snap,
-                    conserve ? cr.volume_start : vol_new, cr.max_offset, (double)nsnaps};
+                    conserve ? cr.volume_start : vol_new, cr.max_offset, (double)nsnaps,
+                    (double)vr.nsnapped, (double)vr.nundone};
   rc = wear_scene_series_append(scene, wear_effect_string(e, "series"),
                                 "step[1],nodes[1],tets[1],target_edge[m],min_dihedral[deg],"
                                 "max_radius_edge[1],max_aspect[1],volume_before[m^3],"
                                 "volume_after[m^3],feature_length_before[m],"
                                 "feature_length_after[m],snapped_nodes[1],max_snap[m],"
-                                "volume_meshed[m^3],volume_offset[m],surfaces_carried[1]",
-                                16, row);
+                                "volume_meshed[m^3],volume_offset[m],surfaces_carried[1],"
+                                "surface_snapped[1],surface_snaps_undone[1]",
+                                18, row);
+  if (vr.nsnapped > 0 || vr.nundone > 0)
+    wear_effect_log(e, vr.nundone > 0 ? WEAR_LOG_INFO : WEAR_LOG_DEBUG,
+                    "Mesh_3 boundary nodes off the surface by < 1e-5 of the facet size: %lld "
+                    "snapped onto it (max %.3g m), %lld left where Mesh_3 put them (a tet at "
+                    "the node would have turned over)",
+                    (long long)vr.nsnapped, vr.max_snap, (long long)vr.nundone);
   wear_effect_log(e, WEAR_LOG_INFO,
                   "remeshed: %lld nodes, %lld tets, min dihedral %.1f deg, max radius-edge "
                   "%.2f, volume %.6g -> %.6g m^3 (meshed %.6g, offset %.3g m), %lld nodes "

@@ -97,6 +97,41 @@ int cgal_tetrahedralise_graded(const RemeshSurf *in, const RemeshVolOptions *opt
                                int64_t *ntets, int64_t **tets, RemeshSurf *boundary, char *msg,
                                size_t msglen);
 
+/* What cgal_tetrahedralise_report did to the boundary nodes after Mesh_3 (the snap below). */
+typedef struct RemeshVolReport {
+  int64_t nsnapped; /* boundary nodes moved onto the input surface (and kept there) */
+  int64_t nundone;  /* snaps undone: a tet at the node would have turned over */
+  double max_snap;  /* largest move kept, m */
+} RemeshVolReport;
+
+/* cgal_tetrahedralise_graded that also reports the snap (rep may be NULL). */
+int cgal_tetrahedralise_report(const RemeshSurf *in, const RemeshVolOptions *opt,
+                               const RemeshGrading *grading, int64_t *nnodes, double **xyz,
+                               int64_t *ntets, int64_t **tets, RemeshSurf *boundary,
+                               RemeshVolReport *rep, char *msg, size_t msglen);
+
+/* The snap of cgal_tetrahedralise on its own (tests drive it with hand-made meshes): every node
+ * of the boundary triangles btris (nbtris x 3) off the surface's triangles by more than 0 and
+ * less than tol (m) moves to its closest point on them; a move after which a tet of tets
+ * (ntets x 4, positive) at a moved node is not positive is undone, repeated until every such
+ * tet is positive (an undo can turn over a tet whose other node stays moved).  xyz is updated
+ * in place.  REMESH_OK, or an error naming the bad argument. */
+int remesh_snap_boundary_nodes(const RemeshSurf *surface, int64_t nbtris, const int64_t *btris,
+                               int64_t nnodes, int64_t ntets, const int64_t *tets, double *xyz,
+                               double tol, RemeshVolReport *rep, char *msg, size_t msglen);
+
+/* The boundary of a set of kept cells (cgal_tetrahedralise takes Mesh_3's kept cells as the
+ * mesh): every face of exactly one cell, in cell order and face order, outward (the opposite
+ * node on its inner side, by the exact orientation predicate), into *btris (malloc'ed,
+ * *nbtris x 3).  Refused with REMESH_ERR_MESH and a message naming the count and a point:
+ * a boundary face with a node marked in volume_node (a node Mesh_3 put inside the volume, so
+ * the boundary would leave the input surface; not_surface, if >= 0, is how many boundary faces
+ * are not Mesh_3's surface facets, for the message), or a boundary edge not in exactly two
+ * boundary faces (cells meeting along an edge only: not a manifold solid). */
+int remesh_kept_cells_boundary(int64_t nnodes, const double *xyz, const unsigned char *volume_node,
+                               int64_t ncells, const int64_t *cells, int64_t not_surface,
+                               int64_t *nbtris, int64_t **btris, char *msg, size_t msglen);
+
 /* ---- conserve.c: plain C, the volume-conserving normal offset after a remesh ------------- */
 typedef struct RemeshConserveReport {
   double volume_old, volume_new; /* enclosed by the old surface / by the corrected new one, m^3 */
