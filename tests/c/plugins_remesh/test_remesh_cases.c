@@ -110,8 +110,8 @@ int main(void) {
     const double *rows = NULL;
     const char *cols = NULL;
     CHECK_OK(ctx, wear_scene_series(s, "remesh", &nrows, &ncols, &rows, &cols));
-    CHECK(nrows == 2 && ncols == 16);
-    if (nrows == 2 && ncols == 16) {
+    CHECK(nrows == 2 && ncols == 18);
+    if (nrows == 2 && ncols == 18) {
       double snapped = rows[ncols + 11], max_snap = rows[ncols + 12];
       double err = test_node_error(s, "f", linear);
       printf("second remesh: %g nodes snapped, at most %.3g m; max error %.3g\n", snapped,
@@ -145,7 +145,7 @@ int main(void) {
     const double *rows = NULL;
     const char *cols = NULL;
     CHECK_OK(ctx, wear_scene_series(s, "remesh", &nrows, &ncols, &rows, &cols));
-    double max_snap = nrows == 2 && ncols == 16 ? rows[ncols + 12] : INFINITY;
+    double max_snap = nrows == 2 && ncols == 18 ? rows[ncols + 12] : INFINITY;
     printf("cylinder twice: rims %.3e, min dihedral %.2f deg, linear field error %.3g, max snap "
            "%.3g m\n", e2 / e0 - 1, q.min_dihedral_deg, err, max_snap);
     /* the volume-conserving offset of the first remesh put the side's nodes up to the offset

@@ -21,14 +21,17 @@ static void check_quality(WearCtx *ctx, WearScene *s, const char *what) {
   const double *row = NULL;
   const char *cols = NULL;
   CHECK_OK(ctx, wear_scene_series(s, "remesh", &nrows, &ncols, &row, &cols));
-  CHECK(nrows == 1 && ncols == 16);
-  if (nrows < 1 || ncols != 16)
+  CHECK(nrows == 1 && ncols == 18);
+  if (nrows < 1 || ncols != 18)
     return;
   printf("%s quality: %lld tets, min dihedral %.2f deg, max dihedral %.2f deg, max radius-edge "
-         "%.3f, max aspect %.2f, mean aspect %.3f, inverted %lld, degenerate %lld\n",
+         "%.3f, max aspect %.2f, mean aspect %.3f, inverted %lld, degenerate %lld; boundary "
+         "nodes snapped onto the surface %.0f, snaps undone %.0f\n",
          what, (long long)q.ntets, q.min_dihedral_deg, q.max_dihedral_deg, row[5],
          q.max_aspect_ratio, q.mean_aspect_ratio, (long long)q.ninverted,
-         (long long)q.ndegenerate);
+         (long long)q.ndegenerate, row[16], row[17]);
+  /* the snap's counts are counts (the undo itself: remesh_snap, with hand-made slivers) */
+  CHECK(row[16] >= 0 && row[17] >= 0 && row[16] == floor(row[16]) && row[17] == floor(row[17]));
   CHECK(q.ninverted == 0 && q.ndegenerate == 0);
   CHECK_OK(ctx, wear_mesh_check(wear_scene_mesh(s)));
   CHECK(q.min_dihedral_deg > MIN_DIHEDRAL_FLOOR);
@@ -101,7 +104,7 @@ int main(void) {
     int64_t nrows = 0;
     int ncols = 0;
     CHECK_OK(ctx, wear_scene_series(s, "remesh", &nrows, &ncols, &row, &cols));
-    if (nrows == 1 && ncols == 16) {
+    if (nrows == 1 && ncols == 18) {
       double sag = 0.003 * 0.003 / (8 * 0.01);
       printf("  meshed volume rel %.2e, offset %.3g m (sag of a 3 mm chord %.3g m)\n",
              row[13] / v0 - 1, row[14], sag);
