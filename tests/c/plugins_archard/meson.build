@@ -13,10 +13,10 @@ test_archard_scar = executable('test_archard_scar', 'test_archard_scar.c',
 test('archard_scar', test_archard_scar, env: test_env, suite: 'plugins', timeout: 120,
   depends: [wear_plugin_archard])
 # A step that would invert a triangle, collapse a tet or make the surface intersect itself is
-# shrunk, not taken.
+# shrunk, not taken; none short enough right after a remesh stops the run (remeshed).
 test_archard_shrink = executable('test_archard_shrink', 'test_archard_shrink.c',
   dependencies: [wear_dep, m_dep])
-foreach what : ['corner', 'tet', 'plate', 'tangle']
+foreach what : ['corner', 'tet', 'plate', 'tangle', 'remeshed']
   test('archard_shrink_' + what, test_archard_shrink, args: [what], env: test_env,
     suite: 'plugins', timeout: 60, depends: [wear_plugin_archard])
 endforeach

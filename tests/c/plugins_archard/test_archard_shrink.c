@@ -9,22 +9,30 @@
  *           (the top recedes past it while its edges are long);
  *   plate:  a 1 mm plate worn on both faces (each face sees 1 mm of material ahead, but the
  *           two together would pass through each other);
- *   tangle: two boxes crossing each other in one surface (no step is short enough).
+ *   tangle: two boxes crossing each other in one surface (no step is short enough);
+ *   remeshed: a box with a cavity under its worn top, the top closing in on the cavity until no
+ *           step is short enough; the surface replaced by the same shape (a remesh that cannot
+ *           remove the cause) and not one sub-step on it: the run stops for good, nothing
+ *           computed is lost.
  * The effect reads prescribed contact fields (sum F_n d_t per triangle), as from a DEM
  * window. */
 #include <stdio.h>
+#include <unistd.h>
 
 #include "../check.h"
+#include "../test_ctx.h"
+#include "../test_series.h"
 #include "wear/wear.h"
 
 #define MM 1e-3
 
 static const double W = 1e-12, P = 1e5; /* depth rate W p = 1e-7 m per metre of travel */
 
-static void log_fn(void *user, int level, const char *message) {
-  (void)user;
-  if (getenv("ARCHARD_TEST_VERBOSE") || level >= WEAR_LOG_ERROR)
-    fprintf(stderr, "[log %d] %s\n", level, message);
+/* The tests' context: errors always shown, everything with ARCHARD_TEST_VERBOSE set. */
+static WearCtx *shrink_ctx(void) {
+  WearCtx *ctx = test_ctx_logging("ARCHARD_TEST_VERBOSE", WEAR_LOG_ERROR);
+  CHECK(ctx != NULL);
+  return ctx;
 }
 
 static double tri_normal(const double *x, const int64_t *v, double n[3]) {
@@ -37,34 +45,33 @@ static double tri_normal(const double *x, const int64_t *v, double n[3]) {
   return 0.5 * sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
 }
 
-/* Column col of series 'archard', row r. */
+/* Column col of series 'archard', row r; its rows. */
 static double series_at(WearScene *s, const char *col, int64_t r) {
-  int64_t nrows;
-  int ncols;
-  const double *d;
-  const char *cols;
-  if (wear_scene_series(s, "archard", &nrows, &ncols, &d, &cols) != WEAR_OK || r >= nrows)
-    return NAN;
-  int k = 0;
-  for (const char *c = cols; c && *c; k++) {
-    if (!strncmp(c, col, strlen(col)) && c[strlen(col)] == '[')
-      return d[r * ncols + k];
-    c = strchr(c, ',');
-    if (!c)
-      break;
-    c++;
-  }
-  return NAN;
+  return test_series_at(s, "archard", col, r);
 }
 
-static int64_t series_rows(WearScene *s) {
-  int64_t nrows = 0;
-  int ncols;
-  const double *d;
-  const char *cols;
-  if (wear_scene_series(s, "archard", &nrows, &ncols, &d, &cols) != WEAR_OK)
-    return 0;
-  return nrows;
+static int64_t series_rows(WearScene *s) { return test_series_rows(s, "archard"); }
+
+/* The 8 corners and 12 triangles of the box [lo, hi] (m): nodes node0.., each face two
+ * triangles with region region0 + face (zmin, zmax, ymin, ymax, xmin, xmax), outward by the
+ * right-hand rule, or inward (a cavity's walls, facing into it) when inward is set. */
+static void box_surface(const double *lo, const double *hi, int inward, int64_t node0,
+                        int32_t region0, double *xyz, int64_t *tris, int32_t *region) {
+  static const int64_t quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                                      {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (int k = 0; k < 8; k++) {
+    xyz[3 * k] = (k & 1) ? hi[0] : lo[0];
+    xyz[3 * k + 1] = (k & 2) ? hi[1] : lo[1];
+    xyz[3 * k + 2] = (k & 4) ? hi[2] : lo[2];
+  }
+  for (int f = 0; f < 6; f++) {
+    const int64_t *q = quads[f];
+    int64_t t[6] = {q[0], q[1], q[2], q[0], q[2], q[3]};
+    for (int k = 0; k < 6; k++)
+      tris[6 * f + k] = node0 + t[inward ? (k / 3) * 3 + (3 - k % 3) % 3 : k];
+    if (region)
+      region[2 * f] = region[2 * f + 1] = region0 + f;
+  }
 }
 
 /* The worn triangles get sum F_n d_t = p A L over a window of L = 1 m. */
@@ -180,8 +187,7 @@ static void test_corner(void) {
   WearScene *s = NULL;
   WearSurface *surf = NULL;
   WearEffect *e = NULL;
-  CHECK_OK(NULL, wear_ctx_create(&ctx));
-  wear_ctx_set_log(ctx, log_fn, NULL, WEAR_LOG_DEBUG);
+  ctx = shrink_ctx();
   CHECK_OK(ctx, wear_scene_create(ctx, &s));
   CHECK_OK(ctx, wear_scene_add_surface(s, "tool", nn, xyz, nt, tris, NULL, &surf));
   unsigned char worn[2 * 18];
@@ -247,24 +253,11 @@ static double tet_volume(const double *x, const int64_t *v) {
 static void test_tet(void) {
   const double L = 10 * MM, eps = 0.5 * MM, frac = 0.2;
   double xyz[9 * 3];
-  for (int k = 0; k < 8; k++) {
-    xyz[3 * k] = (k & 1) ? L : 0;
-    xyz[3 * k + 1] = (k & 2) ? L : 0;
-    xyz[3 * k + 2] = (k & 4) ? L : 0;
-  }
-  xyz[24] = 0.5 * L, xyz[25] = 0.5 * L, xyz[26] = L - eps;
-  /* faces (outward by the right-hand rule): zmin, zmax, ymin, ymax, xmin, xmax */
-  static const int64_t quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
-                                      {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
   int64_t tris[12 * 3], tets[12 * 4];
   int32_t region[12];
-  for (int f = 0; f < 6; f++) {
-    const int64_t *q = quads[f];
-    int64_t t0[3] = {q[0], q[1], q[2]}, t1[3] = {q[0], q[2], q[3]};
-    memcpy(tris + 6 * f, t0, sizeof t0);
-    memcpy(tris + 6 * f + 3, t1, sizeof t1);
-    region[2 * f] = region[2 * f + 1] = f;
-  }
+  const double lo[3] = {0, 0, 0}, hi[3] = {L, L, L};
+  box_surface(lo, hi, 0, 0, 0, xyz, tris, region); /* regions zmin, zmax, ... xmax */
+  xyz[24] = 0.5 * L, xyz[25] = 0.5 * L, xyz[26] = L - eps;
   for (int t = 0; t < 12; t++) {
     /* P lies inside: (a, c, b, P) has positive volume for an outward (a, b, c) */
     int64_t v[4] = {tris[3 * t], tris[3 * t + 2], tris[3 * t + 1], 8};
@@ -275,8 +268,7 @@ static void test_tet(void) {
   WearSurface *surf = NULL;
   WearEffect *e = NULL;
   WearMesh *m = NULL;
-  CHECK_OK(NULL, wear_ctx_create(&ctx));
-  wear_ctx_set_log(ctx, log_fn, NULL, WEAR_LOG_DEBUG);
+  ctx = shrink_ctx();
   CHECK_OK(ctx, wear_scene_create(ctx, &s));
   CHECK_OK(ctx, wear_mesh_create(ctx, &m));
   static const char *names[6] = {"zmin", "zmax", "ymin", "ymax", "xmin", "xmax"};
@@ -352,8 +344,7 @@ static void test_plate(void) {
   WearMesh *m = NULL;
   WearSurface *surf = NULL;
   WearEffect *e = NULL;
-  CHECK_OK(NULL, wear_ctx_create(&ctx));
-  wear_ctx_set_log(ctx, log_fn, NULL, WEAR_LOG_DEBUG);
+  ctx = shrink_ctx();
   CHECK_OK(ctx, wear_scene_create(ctx, &s));
   const double lo[3] = {0, 0, 0}, hi[3] = {20 * MM, 20 * MM, t0};
   const int n[3] = {5, 5, 1};
@@ -417,28 +408,14 @@ static void test_plate(void) {
 static void test_tangle(void) {
   WearCtx *ctx = NULL;
   WearScene *s = NULL;
-  CHECK_OK(NULL, wear_ctx_create(&ctx));
-  wear_ctx_set_log(ctx, log_fn, NULL, WEAR_LOG_DEBUG);
+  ctx = shrink_ctx();
   double xyz[2 * 8 * 3];
   int64_t tris[2 * 12 * 3];
   int32_t reg[2 * 12];
-  static const int64_t quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
-                                      {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
   for (int b = 0; b < 2; b++) {
-    for (int i = 0; i < 8; i++) {
-      xyz[3 * (8 * b + i) + 0] = ((i & 1) ? 10 : 0) * MM + 5 * MM * b;
-      xyz[3 * (8 * b + i) + 1] = ((i & 2) ? 10 : 0) * MM + 5 * MM * b;
-      xyz[3 * (8 * b + i) + 2] = ((i & 4) ? 10 : 0) * MM + 5 * MM * b;
-    }
-    for (int f = 0; f < 6; f++) {
-      const int64_t *q = quads[f];
-      int64_t t0[3] = {q[0], q[1], q[2]}, t1[3] = {q[0], q[2], q[3]};
-      for (int k = 0; k < 3; k++) {
-        tris[3 * (12 * b + 2 * f) + k] = t0[k] + 8 * b;
-        tris[3 * (12 * b + 2 * f + 1) + k] = t1[k] + 8 * b;
-      }
-      reg[12 * b + 2 * f] = reg[12 * b + 2 * f + 1] = 6 * b + f;
-    }
+    const double lo[3] = {5 * MM * b, 5 * MM * b, 5 * MM * b};
+    const double hi[3] = {lo[0] + 10 * MM, lo[1] + 10 * MM, lo[2] + 10 * MM};
+    box_surface(lo, hi, 0, 8 * b, 6 * b, xyz + 24 * b, tris + 36 * b, reg + 12 * b);
   }
   WearSurface *surf = NULL;
   CHECK_OK(ctx, wear_scene_create(ctx, &s));
@@ -477,6 +454,145 @@ static void test_tangle(void) {
   wear_ctx_destroy(&ctx);
 }
 
+/* (5) No sub-step right after a remesh.  A 10 mm cube with a cavity [3, 7] x [3, 7] x [3, 9] mm
+ * (its walls facing into it), worn on the top; the top's only nodes are its corners, so no
+ * thickness ray meets the cavity and the top closes in on it until the self-intersection check
+ * refuses: each sub-step (0.2 x 10 mm of recession allowed) is halved until it leaves a gap,
+ * halving the gap, until a sub-step would need 10 halvings (gap < 2 mm / 1024).  The outer step
+ * ends there (a stall, not an error: the distance taken counts); with no remesh the next step
+ * refuses to go on.  Then the surface is replaced by the same shape (what a remesh does, here
+ * without removing the cause: the remesh effect itself refuses a surface that touches itself
+ * and remeshes the scene mesh, which a free surface is not), its fields copied back as the
+ * remesh's transfer does, and the next step cannot take one sub-step: it stops with the place,
+ * the sub-steps tried and the remedy, and nothing computed before is lost (clock, series,
+ * wear_depth, shape; a checkpoint after the stop loads and stops the same way). */
+static void test_remeshed(void) {
+  WearCtx *ctx = shrink_ctx();
+  WearScene *s = NULL;
+  CHECK_OK(ctx, wear_scene_create(ctx, &s));
+  double xyz[16 * 3];
+  int64_t tris[24 * 3];
+  int32_t reg[24];
+  const double lo[3] = {0, 0, 0}, hi[3] = {10 * MM, 10 * MM, 10 * MM};
+  const double clo[3] = {3 * MM, 3 * MM, 3 * MM}, chi[3] = {7 * MM, 7 * MM, 9 * MM};
+  box_surface(lo, hi, 0, 0, 0, xyz, tris, reg);
+  box_surface(clo, chi, 1, 8, 6, xyz + 24, tris + 36, reg + 12);
+  WearSurface *surf = NULL;
+  CHECK_OK(ctx, wear_scene_add_surface(s, "tool", 16, xyz, 24, tris, reg, &surf));
+  unsigned char worn[24] = {0};
+  worn[2] = worn[3] = 1; /* the outer top (region zmax) */
+  prescribe(ctx, s, surf, worn);
+  WearEffect *e = NULL;
+  CHECK_OK(ctx, wear_scene_add_effect(s, "archard", "archard", &e));
+  set_effect(ctx, e, 0.2, 1e5);
+  CHECK_OK(ctx, wear_scene_setup(s));
+  CHECK_OK(ctx, wear_scene_step(s)); /* worn down to the cavity, then the stall */
+  const double s1 = wear_effect_clock(e);
+  const int64_t rows1 = series_rows(s), nn = wear_surface_node_count(surf);
+  const double top = wear_surface_nodes(surf)[3 * 7 + 2]; /* corner (10, 10, 10) mm */
+  printf("remeshed: first outer step %.6g m in %lld sub-steps, top at z = %.9g mm (cavity top "
+         "9 mm)\n", s1, (long long)rows1, top / MM);
+  /* the top came down at w = 1e-7 m/m (its corners slide down the unworn sides) */
+  CHECK_CLOSE(top, 10 * MM - 1e-7 * s1, 1e-12, "flat top receding at W p");
+  /* stopped short of the cavity top by less than one sub-step's 1/1024 of 2 mm, not past it */
+  CHECK(top > 9 * MM && top < 9 * MM + 2 * MM / 1024);
+  CHECK(rows1 >= 5 && series_at(s, "reason", rows1 - 1) == 5);
+  /* what was computed, to compare after the stop */
+  WearField *depth = NULL, *fs = NULL, *imp = NULL;
+  CHECK_OK(ctx, wear_scene_field(s, "wear_depth", &depth));
+  CHECK_OK(ctx, wear_scene_field(s, "contact_force_slip", &fs));
+  CHECK_OK(ctx, wear_scene_field(s, "normal_impulse", &imp));
+  if (!depth || !fs || !imp) {
+    wear_scene_destroy(&s);
+    wear_ctx_destroy(&ctx);
+    return;
+  }
+  double x1[16 * 3], d1[24], fs1[24], imp1[24];
+  memcpy(x1, wear_surface_nodes(surf), sizeof x1);
+  memcpy(d1, wear_field_data(depth), sizeof d1);
+  memcpy(fs1, wear_field_data(fs), sizeof fs1);
+  memcpy(imp1, wear_field_data(imp), sizeof imp1);
+  CHECK_CLOSE(d1[2], 1e-7 * s1, 1e-12, "wear_depth of the top: W p s");
+  /* no remesh: refused, nothing moves */
+  CHECK(wear_scene_step(s) == WEAR_ERR_MESH);
+  CHECK(strstr(wear_ctx_last_error(ctx), "no remesh replaced the surface since") != NULL);
+  CHECK(wear_effect_clock(e) == s1);
+  /* the "remesh": the same shape, the fields carried over */
+  CHECK_OK(ctx, wear_scene_replace_surface(s, "tool", nn, x1, 24, tris, reg, NULL));
+  memcpy(wear_field_data(depth), d1, sizeof d1);
+  memcpy(wear_field_data(fs), fs1, sizeof fs1);
+  memcpy(wear_field_data(imp), imp1, sizeof imp1);
+  int rc = wear_scene_step(s);
+  char msg[1200]; /* a copy: later calls set the context's last error */
+  snprintf(msg, sizeof msg, "%s", wear_ctx_last_error(ctx));
+  printf("  after the same-shape remesh: \"%s\"\n", msg);
+  CHECK(rc == WEAR_ERR_MESH);
+  CHECK(strstr(msg, "the worn surface would intersect itself near (") != NULL);
+  CHECK(strstr(msg, "(surface 'tool', triangles ") != NULL);
+  CHECK(strstr(msg, "however short the step (sub-steps of ") != NULL);
+  CHECK(strstr(msg, "halvings) tried): the part is worn through there") != NULL);
+  CHECK(strstr(msg, "even right after a remesh: lower the remesh's target_edge there, or end "
+                    "the run at this distance") != NULL);
+  CHECK(strstr(msg, "no remesh replaced") == NULL);
+  /* the place: the two triangles are the worn top and a cavity wall, and the point is the mean
+   * of their six corners (archard_surface_self_intersects' "point between them", taken at the
+   * refused shape: the top lower by < 0.4 um than the kept one) */
+  double at[3] = {0, 0, 0};
+  long long ta = -1, tb = -1;
+  const char *near = strstr(msg, "near (");
+  const char *pair = strstr(msg, "triangles ");
+  CHECK(near && sscanf(near, "near (%lf, %lf, %lf) m", &at[0], &at[1], &at[2]) == 3);
+  CHECK(pair && sscanf(pair, "triangles %lld and %lld", &ta, &tb) == 2);
+  CHECK((ta == 2 || ta == 3) && tb >= 12 && tb < 24);
+  if (ta >= 0 && ta < 24 && tb >= 0 && tb < 24)
+    for (int k = 0; k < 3; k++) {
+      double mean = 0;
+      for (int m = 0; m < 3; m++)
+        mean += (x1[3 * tris[3 * ta + m] + k] + x1[3 * tris[3 * tb + m] + k]) / 6;
+      CHECK_CLOSE(at[k], mean, 1e-6, "printed with 4 digits (5e-7 m at 1e-2 m) + the refused move");
+    }
+  /* nothing lost: the clock, the series, the shape, the fields */
+  CHECK(wear_effect_clock(e) == s1);
+  CHECK(series_rows(s) == rows1);
+  CHECK(!memcmp(wear_surface_nodes(surf), x1, sizeof x1));
+  CHECK(!memcmp(wear_field_data(depth), d1, sizeof d1));
+  /* and it stays stopped; a checkpoint written now loads, has it all, and stops the same way */
+  CHECK(wear_scene_step(s) == WEAR_ERR_MESH);
+  CHECK(strstr(wear_ctx_last_error(ctx), "even right after a remesh") != NULL);
+  char path[] = "/tmp/wear_test_archard_remeshed_XXXXXX";
+  int fd = mkstemp(path);
+  CHECK(fd >= 0);
+  if (fd >= 0)
+    close(fd);
+  char h5[64], xdmf[64];
+  snprintf(h5, sizeof h5, "%s.h5", path);
+  snprintf(xdmf, sizeof xdmf, "%s.xdmf", path);
+  CHECK_OK(ctx, wear_scene_checkpoint(s, h5));
+  wear_scene_destroy(&s);
+  WearScene *b = NULL;
+  CHECK_OK(ctx, wear_scene_load(ctx, h5, &b));
+  if (b) {
+    CHECK_OK(ctx, wear_scene_setup(b));
+    WearEffect *w = NULL;
+    WearSurface *t = NULL;
+    WearField *bd = NULL;
+    CHECK_OK(ctx, wear_scene_effect(b, "archard", &w));
+    CHECK_OK(ctx, wear_scene_surface(b, "tool", &t));
+    CHECK_OK(ctx, wear_scene_field(b, "wear_depth", &bd));
+    CHECK(w && wear_effect_clock(w) == s1);
+    CHECK(series_rows(b) == rows1);
+    CHECK(t && !memcmp(wear_surface_nodes(t), x1, sizeof x1));
+    CHECK(bd && wear_field_count(bd) == 24 && !memcmp(wear_field_data(bd), d1, sizeof d1));
+    CHECK(wear_scene_step(b) == WEAR_ERR_MESH);
+    CHECK(!strcmp(wear_ctx_last_error(ctx), msg));
+  }
+  wear_scene_destroy(&b);
+  unlink(h5);
+  unlink(xdmf);
+  unlink(path);
+  wear_ctx_destroy(&ctx);
+}
+
 int main(int argc, char **argv) {
   const char *what = argc > 1 ? argv[1] : "all";
   if (!strcmp(what, "all") || !strcmp(what, "corner"))
@@ -487,5 +603,7 @@ int main(int argc, char **argv) {
     test_plate();
   if (!strcmp(what, "all") || !strcmp(what, "tangle"))
     test_tangle();
+  if (!strcmp(what, "all") || !strcmp(what, "remeshed"))
+    test_remeshed();
   CHECK_DONE();
 }
