@@ -13,21 +13,15 @@
  * profile's largest error (node heights against the exact flat cut, over the cap's depth).
  * CSV on stdout.  Build and run: bench/wear_accuracy.sh. */
 #include <stdio.h>
-#include <time.h>
 
 #include "scar_model.h"
+#include "test_ctx.h" /* tests/c: test_now */
 
 #define HV 9.80665e6
 
 static const double R = 0.01, F = 10, K = 2.8e-5, H_HV = 360, S_TOTAL = 5000, KW = 1e13;
 static const double R_MAX = 2.4e-3; /* the scar at 5 km is 3.0 mm across */
 enum { REPEATS = 3 };
-
-static double now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static void quiet(void *user, int level, const char *message) {
   (void)user;
@@ -77,7 +71,7 @@ static Run run(int nr, double max_step, double frac, double tol) {
   const int64_t nt = wear_surface_tri_count(surf);
   const int64_t *tris = wear_surface_tris(surf);
   double *force = calloc((size_t)nt, sizeof *force);
-  const double t0 = now();
+  const double t0 = test_now();
   while (wear_effect_clock(e) < S_TOTAL * (1 - 1e-12) && out.windows < 200000) {
     scar_contact(nt, tris, wear_surface_nodes(surf), KW, F, force);
     for (int64_t t = 0; t < nt; t++) /* a window of 1 m at 1 m/s: the rates per metre */
@@ -88,7 +82,7 @@ static Run run(int nr, double max_step, double frac, double tol) {
       break;
     }
   }
-  out.wall = now() - t0;
+  out.wall = test_now() - t0;
   free(force);
   if (rc)
     goto done;

@@ -9,7 +9,7 @@ build=${BUILD:-$root/build}
 out=${OUT:-$root/docs}
 exe=$build/bench_wear_accuracy
 cc -O2 -std=c11 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -Wall -Wextra -Wno-unused-function \
-  -I"$root/libwear/include" -I"$root/tests/c/plugins_archard" "$root/bench/wear_accuracy.c" \
+  -I"$root/libwear/include" -I"$root/tests/c" -I"$root/tests/c/plugins_archard" "$root/bench/wear_accuracy.c" \
   -L"$build/libwear" -lwear -lm -Wl,-rpath,"$build/libwear" -o "$exe"
 WEAR_PLUGIN_PATH="$build/plugins/archard" "$exe" "$@" > "$out/wear_accuracy.csv"
 python3 "$root/bench/wear_plot.py" "$out/wear_accuracy.csv" "$out/wear_accuracy.svg"

@@ -8,40 +8,13 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "archard.h"
+#include "test_ctx.h" /* tests/c: test_now */
 
-static double now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-/* The full scan: Moller-Trumbore against every triangle not touching the node and facing
- * along the ray (what archard_thickness did before the buckets). */
-static double hit(const double *o, const double *d, const double *a, const double *b,
-                  const double *c) {
-  double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-  double e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-  double p[3] = {d[1] * e2[2] - d[2] * e2[1], d[2] * e2[0] - d[0] * e2[2],
-                 d[0] * e2[1] - d[1] * e2[0]};
-  double det = e1[0] * p[0] + e1[1] * p[1] + e1[2] * p[2];
-  if (fabs(det) < 1e-300)
-    return INFINITY;
-  double inv = 1.0 / det, s[3] = {o[0] - a[0], o[1] - a[1], o[2] - a[2]};
-  double u = (s[0] * p[0] + s[1] * p[1] + s[2] * p[2]) * inv;
-  if (u < -1e-12 || u > 1 + 1e-12)
-    return INFINITY;
-  double q[3] = {s[1] * e1[2] - s[2] * e1[1], s[2] * e1[0] - s[0] * e1[2],
-                 s[0] * e1[1] - s[1] * e1[0]};
-  double v = (d[0] * q[0] + d[1] * q[1] + d[2] * q[2]) * inv;
-  if (v < -1e-12 || u + v > 1 + 1e-12)
-    return INFINITY;
-  double t = (e2[0] * q[0] + e2[1] * q[1] + e2[2] * q[2]) * inv;
-  return t > 0 ? t : INFINITY;
-}
-
+/* The full scan: Moller-Trumbore (the plugin's archard_ray_hit) against every triangle not
+ * touching the node and facing along the ray (what archard_thickness did before the
+ * buckets). */
 static void full_scan(const ArchardGeom *g, const double *rate, const double *dir, double *th) {
   for (int64_t i = 0; i < g->nn; i++) {
     th[i] = INFINITY;
@@ -54,7 +27,8 @@ static void full_scan(const ArchardGeom *g, const double *rate, const double *di
       const double *n = g->normal + 3 * t, *d = dir + 3 * i;
       if (d[0] * n[0] + d[1] * n[1] + d[2] * n[2] <= 1e-6)
         continue;
-      double h = hit(g->xyz + 3 * i, d, g->xyz + 3 * v[0], g->xyz + 3 * v[1], g->xyz + 3 * v[2]);
+      double h = archard_ray_hit(g->xyz + 3 * i, d, g->xyz + 3 * v[0], g->xyz + 3 * v[1],
+                                 g->xyz + 3 * v[2]);
       th[i] = fmin(th[i], h);
     }
   }
@@ -135,12 +109,12 @@ int main(void) {
     archard_node_rates(&g, q, NULL, rate, dir, NULL, NULL);
     double tb[5], tf[5];
     for (int r = 0; r < 5; r++) {
-      double t0 = now();
+      double t0 = test_now();
       archard_thickness(&g, rate, dir, a);
-      tb[r] = now() - t0;
-      t0 = now();
+      tb[r] = test_now() - t0;
+      t0 = test_now();
       full_scan(&g, rate, dir, b);
-      tf[r] = now() - t0;
+      tf[r] = test_now() - t0;
     }
     qsort(tb, 5, sizeof tb[0], cmp);
     qsort(tf, 5, sizeof tf[0], cmp);

@@ -8,7 +8,8 @@ out=${OUT:-$root/docs}
 exe=$(mktemp)
 trap 'rm -f "$exe"' EXIT
 src=$root/plugins/archard
-cc -O2 -std=c11 -D_POSIX_C_SOURCE=200809L -Wall -Wextra -I"$src" "$root/bench/wear_thickness.c" \
+cc -O2 -std=c11 -D_POSIX_C_SOURCE=200809L -Wall -Wextra -Wno-unused-function \
+  -I"$src" -I"$root/tests/c" -I"$root/libwear/include" "$root/bench/wear_thickness.c" \
   "$src/stepping.c" "$src/recession.c" "$src/measures.c" -lm -o "$exe"
 "$exe" > "$out/wear_thickness.csv"
 cat "$out/wear_thickness.csv"

@@ -107,6 +107,12 @@ void archard_conserve(const ArchardGeom *g, double ds, const double *rate, const
 double archard_recession_limit(const ArchardGeom *g, const double *rate, double fraction,
                                int64_t *node);
 
+/* Moller-Trumbore: the distance t > 0 along d (any length: in units of |d|) from o to the
+ * triangle abc, edges included with a relative slack of 1e-12; INFINITY if none.  The
+ * thickness cast's test (and bench/wear_thickness.c's full scan). */
+double archard_ray_hit(const double *o, const double *d, const double *a, const double *b,
+                       const double *c);
+
 /* Thickness of material along each moving node's inward direction: the distance from the
  * node to the nearest triangle (not touching it) hit from inside (its outward normal facing
  * along the ray).  INFINITY where the ray leaves through no triangle (open surface).

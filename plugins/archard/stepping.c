@@ -21,8 +21,7 @@ double archard_recession_limit(const ArchardGeom *g, const double *rate, double 
   return best;
 }
 
-/* Moller-Trumbore: distance along d from o to triangle abc, or INFINITY. */
-static double ray_hit(const double *o, const double *d, const double *a, const double *b,
+double archard_ray_hit(const double *o, const double *d, const double *a, const double *b,
                       const double *c) {
   double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
   double e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
@@ -165,7 +164,7 @@ static double ray_cast(const ArchardGeom *g, const Buckets *b, int64_t i, const 
       const double *n = g->normal + 3 * t;
       if (d[0] * n[0] + d[1] * n[1] + d[2] * n[2] <= 1e-6)
         continue; /* entering material, not leaving it */
-      double h = ray_hit(o, d, g->xyz + 3 * v[0], g->xyz + 3 * v[1], g->xyz + 3 * v[2]);
+      double h = archard_ray_hit(o, d, g->xyz + 3 * v[0], g->xyz + 3 * v[1], g->xyz + 3 * v[2]);
       if (h < best)
         best = h;
     }
@@ -192,7 +191,7 @@ static double ray_cast_all(const ArchardGeom *g, int64_t i, const double *o, con
     const double *n = g->normal + 3 * t;
     if (d[0] * n[0] + d[1] * n[1] + d[2] * n[2] <= 1e-6)
       continue;
-    double h = ray_hit(o, d, g->xyz + 3 * v[0], g->xyz + 3 * v[1], g->xyz + 3 * v[2]);
+    double h = archard_ray_hit(o, d, g->xyz + 3 * v[0], g->xyz + 3 * v[1], g->xyz + 3 * v[2]);
     if (h < best)
       best = h;
   }

@@ -18,15 +18,12 @@
  * stir the bed: the per-triangle statistics then change by 0.5-2 between windows and the
  * criterion halves the step every window (docs/wear.md). */
 #include <stdio.h>
-#include <time.h>
 
 #include "../check.h"
-#include "scar_model.h" /* the ring mesh of the disc */
+#include "../test_ctx.h"
+#include "dem_bed.h" /* the bin, the disc, the settled bed */
 
-static const double BX = 0.024, R = 1.5e-3, OMEGA = 5; /* rad/s */
-static const double R_BIN = 0.012; /* the bin's inscribed radius; centred at (BX/2, BX/2) */
-enum { NSIDE = 12, NRING = 2, NLAYER = 8 };
-static const double T_WIN = 0.04, W_EXAG = 1e-6, TOL = 0.1, FRAC = 0.2;
+static const double TOL = 0.1, FRAC = 0.2;
 static const double MAX_STEP = 40, MIN_STEP = 2.5; /* m of the reference travel */
 static const int NWIN = 8;
 
@@ -40,18 +37,6 @@ static void log_fn(void *user, int level, const char *message) {
     snprintf(log_text + used, sizeof log_text - used, "%s\n", message);
   if (getenv("ARCHARD_TEST_VERBOSE") || level >= WEAR_LOG_WARNING)
     fprintf(stderr, "[log %d] %s\n", level, message);
-}
-
-static uint64_t lcg;
-static double urand(void) {
-  lcg = lcg * 6364136223846793005ull + 1442695040888963407ull;
-  return (double)(lcg >> 11) / 9007199254740992.0;
-}
-
-static double now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 /* Height of the (body-frame) disc under the point (x, y) of the body frame; NAN off the disc. */
@@ -92,32 +77,6 @@ static double bed_gap(WearScene *s, const double *X, const int64_t *tris, int64_
   return *count ? sum / *count : NAN;
 }
 
-/* A scene with the 'dem' effect, the bin's walls and the disc as its floor. */
-static WearScene *box_scene(WearCtx *ctx, const ScarBall *d, WearSurface **disc, int turning) {
-  WearScene *s = NULL;
-  WearEffect *dem;
-  CHECK_OK(ctx, wear_scene_create(ctx, &s));
-  CHECK_OK(ctx, wear_scene_add_effect(s, "dem", "dem", &dem));
-  /* a round bin: NSIDE planes at R_BIN from the axis, normals inwards */
-  char walls[2048];
-  int n = 0;
-  for (int k = 0; k < NSIDE; k++) {
-    const double a = 2 * M_PI * k / NSIDE;
-    n += snprintf(walls + n, sizeof walls - (size_t)n, "%s%.9g,%.9g,0, %.9g,%.9g,0",
-                  k ? "; " : "", 0.5 * BX + R_BIN * cos(a), 0.5 * BX + R_BIN * sin(a), -cos(a),
-                  -sin(a));
-  }
-  CHECK_OK(ctx, wear_effect_set_string(dem, "walls", walls));
-  CHECK_OK(ctx, wear_effect_set_string(dem, "domain", "-0.01,-0.01,-0.01, 0.034,0.034,0.1"));
-  CHECK_OK(ctx, wear_effect_set_real(dem, "duration", T_WIN));
-  CHECK_OK(ctx, wear_scene_add_surface(s, "disc", d->nn, d->xyz, d->nt, d->tris, NULL, disc));
-  if (turning) {
-    double v0[3] = {0, 0, 0}, w[3] = {0, 0, OMEGA}, o[3] = {0.5 * BX, 0.5 * BX, 0};
-    CHECK_OK(ctx, wear_surface_set_motion(*disc, v0, w, o));
-  }
-  return s;
-}
-
 static double max_depth(const double *X0, const double *X, int64_t nn) {
   double depth = 0;
   for (int64_t i = 0; i < nn; i++)
@@ -131,46 +90,19 @@ int main(void) {
   wear_ctx_set_log(ctx, log_fn, NULL, WEAR_LOG_DEBUG);
   /* the floor: a disc of NRING rings covering the bin, normal up, centred on it */
   ScarBall d;
-  /* out to the bin's corners, R_BIN / cos(pi / NSIDE), and a little beyond */
-  CHECK(scar_ball_make(&d, 1.0, 1.01 * R_BIN / cos(M_PI / NSIDE), NRING) == 0);
-  for (int64_t i = 0; i < d.nn; i++) {
-    d.xyz[3 * i] += 0.5 * BX;
-    d.xyz[3 * i + 1] += 0.5 * BX;
-    d.xyz[3 * i + 2] = 0;
-  }
-  for (int64_t t = 0; t < d.nt; t++) { /* the ball's cap faced down; the floor faces up */
-    int64_t sw = d.tris[3 * t + 1];
-    d.tris[3 * t + 1] = d.tris[3 * t + 2];
-    d.tris[3 * t + 2] = sw;
-  }
-  /* 1. settle the bed on the disc at rest (the DEM alone): a jittered lattice, radii
-   * 0.95-1.05 R, as test_dem_tool.c */
+  CHECK(dem_bed_disc(&d) == 0);
+  /* 1. settle the bed on the disc at rest (the DEM alone) */
   WearSurface *disc;
-  WearScene *bed = box_scene(ctx, &d, &disc, 0);
-  lcg = 2026;
-  const double h = 2.25 * R;
-  for (int k = 0; k < NLAYER; k++)
-    for (int j = 0; j < (int)(BX / h); j++)
-      for (int i = 0; i < (int)(BX / h); i++) {
-        double xyz[3] = {(i + 0.5) * h + 0.05 * R * urand(), (j + 0.5) * h + 0.05 * R * urand(),
-                         (k + 0.5) * h};
-        double r = R * (0.95 + 0.1 * urand());
-        if (hypot(xyz[0] - 0.5 * BX, xyz[1] - 0.5 * BX) > R_BIN - 1.1 * R)
-          continue; /* inside the bin */
-        int32_t mat = 0;
-        CHECK_OK(ctx, wear_particles_add(wear_scene_particles(bed), 1, xyz, &r, &mat, 2550));
-      }
-  CHECK_OK(ctx, wear_scene_setup(bed));
-  double t0 = now();
-  CHECK_OK(ctx, wear_scene_run(bed, 2));
-  const double settle_wall = now() - t0;
+  double t0 = test_now();
+  WearScene *bed = dem_bed_settled(ctx, &d);
+  const double settle_wall = test_now() - t0;
   WearParticles *pb = wear_scene_particles(bed);
   const int64_t np = wear_particles_count(pb);
   printf("settled %lld spheres in %g s of DEM time: %.2f s\n", (long long)np, 2 * T_WIN,
          settle_wall);
 
   /* 2. the same bed on the turning disc, with the archard effect after the DEM */
-  WearScene *s = box_scene(ctx, &d, &disc, 1);
+  WearScene *s = dem_bed_scene(ctx, &d, &disc, 1);
   {
     const int32_t *mat = wear_particles_material(pb);
     const double *rad = wear_particles_array(pb, WEAR_P_RADIUS);
@@ -212,7 +144,7 @@ int main(void) {
   double jump = MAX_STEP, s_prev = 0;
   int have_prev = 0, halved = 0, doubled = 0, windows = 0;
   int64_t rows_prev = 0;
-  t0 = now();
+  t0 = test_now();
   for (int k = 0; k < NWIN; k++) {
     memcpy(Xprev, wear_surface_nodes(disc), (size_t)nn * 3 * sizeof *Xprev);
     CHECK_OK(ctx, wear_scene_step(s));
@@ -279,7 +211,7 @@ int main(void) {
     s_prev = wear_effect_clock(e);
     rows_prev = nrows;
   }
-  const double wall = now() - t0;
+  const double wall = test_now() - t0;
   printf("%d windows in %.2f s (settling %.2f s); outer steps halved %d, doubled %d times\n",
          windows, wall, settle_wall, halved, doubled);
   /* the log reports each outer step: how far, in how many sub-steps, why */

@@ -5,21 +5,15 @@
  * triangles (sum F_n d_t, sum F_n dt) from the contact with the flat, and the effect wears the
  * ball; on three meshes the scar converges to the law. */
 #include <stdio.h>
-#include <time.h>
 
 #include "../check.h"
+#include "../test_ctx.h"
 #include "scar_model.h"
 
 #define HV 9.80665e6
 
 static const double R = 0.01, F = 10, K = 2.8e-3, H_HV = 360, S_TOTAL = 10, KW = 1e13;
 static const double R_MAX = 1.5e-3; /* the final scar radius is about 1 mm */
-
-static double now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 typedef struct ScarResult {
   double d, h, h_facet, cv, flat, p_ratio, rim, wall, windows, substeps;
@@ -59,7 +53,7 @@ static void run_scar(int nr, double window, ScarResult *res) {
   const int64_t nt = wear_surface_tri_count(surf);
   const int64_t *tris = wear_surface_tris(surf);
   double *force = calloc((size_t)nt, sizeof *force);
-  double t0 = now(), zp = 0;
+  double t0 = test_now(), zp = 0;
   int windows = 0;
   while (wear_effect_clock(e) < S_TOTAL * (1 - 1e-12) && windows < 100000) {
     /* the window: contact with the flat on the current shape */
@@ -74,7 +68,7 @@ static void run_scar(int nr, double window, ScarResult *res) {
     if (rc)
       break;
   }
-  res->wall = now() - t0;
+  res->wall = test_now() - t0;
   res->windows = windows;
   int64_t nrows = 0;
   int ncols;

@@ -17,10 +17,10 @@
  * The effect reads prescribed contact fields (sum F_n d_t per triangle), as from a DEM
  * window. */
 #include <stdio.h>
-#include <unistd.h>
 
 #include "../check.h"
 #include "../test_ctx.h"
+#include "../test_scratch.h"
 #include "../test_series.h"
 #include "wear/wear.h"
 
@@ -559,18 +559,12 @@ static void test_remeshed(void) {
   /* and it stays stopped; a checkpoint written now loads, has it all, and stops the same way */
   CHECK(wear_scene_step(s) == WEAR_ERR_MESH);
   CHECK(strstr(wear_ctx_last_error(ctx), "even right after a remesh") != NULL);
-  char path[] = "/tmp/wear_test_archard_remeshed_XXXXXX";
-  int fd = mkstemp(path);
-  CHECK(fd >= 0);
-  if (fd >= 0)
-    close(fd);
-  char h5[64], xdmf[64];
-  snprintf(h5, sizeof h5, "%s.h5", path);
-  snprintf(xdmf, sizeof xdmf, "%s.xdmf", path);
-  CHECK_OK(ctx, wear_scene_checkpoint(s, h5));
+  TestScratch tmp;
+  CHECK(test_scratch_make(&tmp, "archard_remeshed") == 0);
+  CHECK_OK(ctx, wear_scene_checkpoint(s, tmp.h5));
   wear_scene_destroy(&s);
   WearScene *b = NULL;
-  CHECK_OK(ctx, wear_scene_load(ctx, h5, &b));
+  CHECK_OK(ctx, wear_scene_load(ctx, tmp.h5, &b));
   if (b) {
     CHECK_OK(ctx, wear_scene_setup(b));
     WearEffect *w = NULL;
@@ -587,9 +581,7 @@ static void test_remeshed(void) {
     CHECK(!strcmp(wear_ctx_last_error(ctx), msg));
   }
   wear_scene_destroy(&b);
-  unlink(h5);
-  unlink(xdmf);
-  unlink(path);
+  test_scratch_remove(&tmp);
   wear_ctx_destroy(&ctx);
 }
 

@@ -8,30 +8,13 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "../check.h"
+#include "../test_ctx.h"
 #include "wear/wear.h"
 
-static inline void test_log_fn(void *user, int level, const char *message) {
-  (void)user;
-  if (getenv("REMESH_TEST_VERBOSE"))
-    fprintf(stderr, "[log %d] %s\n", level, message);
-}
-
-static inline WearCtx *test_ctx(void) {
-  WearCtx *ctx = NULL;
-  if (wear_ctx_create(&ctx) != WEAR_OK)
-    return NULL;
-  wear_ctx_set_log(ctx, test_log_fn, NULL, WEAR_LOG_DEBUG);
-  return ctx;
-}
-
-static inline double test_now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
+/* The remesh tests' context: its log shown with REMESH_TEST_VERBOSE set. */
+static inline WearCtx *test_ctx(void) { return test_ctx_logging("REMESH_TEST_VERBOSE", INT_MAX); }
 
 /* A scene owning mesh (taken) with an effect 'remesh' of the given target edge length. */
 static inline WearScene *test_scene(WearCtx *ctx, WearMesh **mesh, double target, WearEffect **eff) {

@@ -14,46 +14,13 @@
  *           the same worn volume as without the interruption (archard saves the state its
  *           relink to the new surface would leave).
  * Skipped (77) when the archard plugin is not built. */
-#include <unistd.h>
-
-#include "remesh_test.h"
-
-static const double P0 = 1e5, W = 2e-12; /* Pa; m^2/N: 0.2 mm per 1000 m at p0 */
+#include "../test_scratch.h"
+#include "wear_block.h"
 
 static WearScene *block_scene(WearCtx *ctx, double max_step, int with_remesh, WearEffect **wear) {
-  WearScene *s = NULL;
-  CHECK_OK(ctx, wear_scene_create(ctx, &s));
-  WearMesh *m = test_box(ctx, 0.01, 0.01, 0.005, 8, 8, 4);
-  CHECK_OK(ctx, wear_scene_set_mesh(s, &m));
   WearSurface *tool = NULL;
-  CHECK_OK(ctx, wear_scene_surface_from_mesh(s, "tool", NULL, &tool));
-  WearField *fs, *imp;
-  CHECK_OK(ctx, wear_scene_add_field(s, "contact_force_slip", "N m", WEAR_LOC_SURFACE, 1, "tool",
-                                     &fs));
-  CHECK_OK(ctx, wear_scene_add_field(s, "normal_impulse", "N s", WEAR_LOC_SURFACE, 1, "tool",
-                                     &imp));
-  const double *x = wear_surface_nodes(tool);
-  const int64_t *t = wear_surface_tris(tool);
-  for (int64_t k = 0; k < wear_surface_tri_count(tool); k++) {
-    const double *a = x + 3 * t[3 * k], *b = x + 3 * t[3 * k + 1], *c = x + 3 * t[3 * k + 2];
-    double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-    double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-    double area = 0.5 * fabs(u[0] * v[1] - u[1] * v[0]);
-    double cz = (a[2] + b[2] + c[2]) / 3, cx = (a[0] + b[0] + c[0]) / 3;
-    double p = fabs(cz - 0.005) < 1e-12 ? P0 * (1 + cx / 0.01) : 0;
-    wear_field_data(fs)[k] = p * area * 1.0; /* a window of 1 m of sliding */
-    wear_field_data(imp)[k] = p * area * 1e-3;
-  }
-  CHECK_OK(ctx, wear_scene_add_effect(s, "archard", "archard", wear));
-  CHECK_OK(ctx, wear_effect_set_real(*wear, "W", W));
-  CHECK_OK(ctx, wear_effect_set_real(*wear, "window_distance", 1.0));
-  CHECK_OK(ctx, wear_effect_set_real(*wear, "target_distance", 3000));
-  CHECK_OK(ctx, wear_effect_set_real(*wear, "max_step", max_step));
-  if (with_remesh) {
-    WearEffect *rem = NULL;
-    CHECK_OK(ctx, wear_scene_add_effect(s, "remesh", "remesh", &rem));
-    CHECK_OK(ctx, wear_effect_set_real(rem, "target_edge", 0.00125));
-  }
+  WearScene *s = wear_block_scene(ctx, &tool);
+  *wear = wear_block_effects(ctx, s, max_step, with_remesh, NULL);
   CHECK_OK(ctx, wear_scene_setup(s));
   return s;
 }
@@ -131,17 +98,12 @@ static void test_restart(WearCtx *ctx, double removed_straight) {
   double v0 = 0, v1 = 0;
   CHECK_OK(ctx, wear_mesh_volume(wear_scene_mesh(s), &v0));
   CHECK_OK(ctx, wear_scene_step(s)); /* archard 1000 m, then the remesh */
-  char path[] = "/tmp/wear_test_remesh_retry_XXXXXX";
-  int fd = mkstemp(path);
-  CHECK(fd >= 0);
-  close(fd);
-  char h5[64], xdmf[64];
-  snprintf(h5, sizeof h5, "%s.h5", path);
-  snprintf(xdmf, sizeof xdmf, "%s.xdmf", path);
-  CHECK_OK(ctx, wear_scene_checkpoint(s, h5));
+  TestScratch tmp;
+  CHECK(test_scratch_make(&tmp, "remesh_retry") == 0);
+  CHECK_OK(ctx, wear_scene_checkpoint(s, tmp.h5));
   wear_scene_destroy(&s);
   WearScene *b = NULL;
-  CHECK_OK(ctx, wear_scene_load(ctx, h5, &b));
+  CHECK_OK(ctx, wear_scene_load(ctx, tmp.h5, &b));
   if (b) {
     CHECK_OK(ctx, wear_scene_setup(b)); /* archard's state fits the remeshed surface */
     CHECK_OK(ctx, wear_scene_step(b));
@@ -157,9 +119,7 @@ static void test_restart(WearCtx *ctx, double removed_straight) {
     CHECK_CLOSE((v0 - v1) / removed_straight, 1, 1e-12, "restart changes nothing");
   }
   wear_scene_destroy(&b);
-  unlink(h5);
-  unlink(xdmf);
-  unlink(path);
+  test_scratch_remove(&tmp);
 }
 
 int main(void) {

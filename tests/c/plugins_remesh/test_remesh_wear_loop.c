@@ -5,52 +5,23 @@
  * keeps wear_depth within the old values; the mass balance over the three cycles closes
  * (initial volume - final volume = archard's law volume, to archard's own accuracy); a
  * checkpoint after the loop loads back.  Skipped (77) when the archard plugin is not built. */
-#include <unistd.h>
+#include "../test_scratch.h"
+#include "../test_series.h"
+#include "wear_block.h"
 
-#include "remesh_test.h"
-
-static const double P0 = 1e5, W = 2e-12; /* Pa; m^2/N: 0.2 mm per 1000 m at p0 */
+/* Sum (max 0) or largest value (max 1) of a field over its entries. */
+static double field_reduce(WearScene *s, const char *name, int max) {
+  WearField *f;
+  if (wear_scene_field(s, name, &f))
+    return NAN;
+  double r = 0;
+  for (int64_t i = 0; i < wear_field_count(f); i++)
+    r = max ? fmax(r, wear_field_data(f)[i]) : r + wear_field_data(f)[i];
+  return r;
+}
 
 static double series_col(WearScene *s, const char *name, int64_t row, const char *col) {
-  int64_t nrows;
-  int ncols;
-  const double *d;
-  const char *cols;
-  if (wear_scene_series(s, name, &nrows, &ncols, &d, &cols) != WEAR_OK || row >= nrows)
-    return NAN;
-  if (row < 0)
-    row = nrows - 1;
-  size_t n = strlen(col);
-  int k = 0;
-  for (const char *p = cols; *p; k++) {
-    if (!strncmp(p, col, n) && p[n] == '[')
-      return d[row * ncols + k];
-    p = strchr(p, ',');
-    if (!p)
-      break;
-    p++;
-  }
-  return NAN;
-}
-
-static double field_sum(WearScene *s, const char *name) {
-  WearField *f;
-  if (wear_scene_field(s, name, &f))
-    return NAN;
-  double sum = 0;
-  for (int64_t i = 0; i < wear_field_count(f); i++)
-    sum += wear_field_data(f)[i];
-  return sum;
-}
-
-static double field_max(WearScene *s, const char *name) {
-  WearField *f;
-  if (wear_scene_field(s, name, &f))
-    return NAN;
-  double m = 0;
-  for (int64_t i = 0; i < wear_field_count(f); i++)
-    m = fmax(m, wear_field_data(f)[i]);
-  return m;
+  return test_series_at(s, name, col, row);
 }
 
 int main(void) {
@@ -61,46 +32,15 @@ int main(void) {
     wear_ctx_destroy(&ctx);
     return 77;
   }
-  WearScene *s = NULL;
-  CHECK_OK(ctx, wear_scene_create(ctx, &s));
-  WearMesh *m = test_box(ctx, 0.01, 0.01, 0.005, 8, 8, 4);
-  CHECK_OK(ctx, wear_scene_set_mesh(s, &m));
   WearSurface *tool = NULL;
-  CHECK_OK(ctx, wear_scene_surface_from_mesh(s, "tool", NULL, &tool));
+  WearScene *s = wear_block_scene(ctx, &tool); /* one DEM window on the top face */
   const double vel[3] = {2, 0, 0};
   CHECK_OK(ctx, wear_surface_set_motion(tool, vel, NULL, NULL));
-  /* one DEM window on the top face: p = p0 (1 + x / 10 mm), sliding 1 m */
-  WearField *fs, *imp;
-  CHECK_OK(ctx, wear_scene_add_field(s, "contact_force_slip", "N m", WEAR_LOC_SURFACE, 1, "tool",
-                                     &fs));
-  CHECK_OK(ctx, wear_scene_add_field(s, "normal_impulse", "N s", WEAR_LOC_SURFACE, 1, "tool",
-                                     &imp));
-  {
-    const double *x = wear_surface_nodes(tool);
-    const int64_t *t = wear_surface_tris(tool);
-    for (int64_t k = 0; k < wear_surface_tri_count(tool); k++) {
-      const double *a = x + 3 * t[3 * k], *b = x + 3 * t[3 * k + 1], *c = x + 3 * t[3 * k + 2];
-      double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {c[0] - a[0], c[1] - a[1],
-                                                                      c[2] - a[2]};
-      double nz = u[0] * v[1] - u[1] * v[0], area = 0.5 * fabs(nz);
-      double cz = (a[2] + b[2] + c[2]) / 3, cx = (a[0] + b[0] + c[0]) / 3;
-      double p = fabs(cz - 0.005) < 1e-12 ? P0 * (1 + cx / 0.01) : 0;
-      wear_field_data(fs)[k] = p * area * 1.0;
-      wear_field_data(imp)[k] = p * area * 1e-3;
-    }
-  }
-  WearEffect *wear = NULL, *rem = NULL;
-  CHECK_OK(ctx, wear_scene_add_effect(s, "archard", "archard", &wear));
-  CHECK_OK(ctx, wear_effect_set_real(wear, "W", W));
-  CHECK_OK(ctx, wear_effect_set_real(wear, "window_distance", 1.0));
-  CHECK_OK(ctx, wear_effect_set_real(wear, "target_distance", 3000));
-  CHECK_OK(ctx, wear_effect_set_real(wear, "max_step", 1000));
-  CHECK_OK(ctx, wear_scene_add_effect(s, "remesh", "remesh", &rem));
-  CHECK_OK(ctx, wear_effect_set_real(rem, "target_edge", 0.00125));
+  wear_block_effects(ctx, s, 1000, 1, NULL); /* archard 1000 m, then remesh */
   CHECK_OK(ctx, wear_scene_setup(s));
   double v0;
   CHECK_OK(ctx, wear_mesh_volume(wear_scene_mesh(s), &v0));
-  const double total_fs = field_sum(s, "contact_force_slip");
+  const double total_fs = field_reduce(s, "contact_force_slip", 0);
   uint64_t gen = wear_surface_generation(tool);
   double depth_max_prev = 0;
   for (int cycle = 0; cycle < 3; cycle++) {
@@ -116,7 +56,7 @@ int main(void) {
     double vb = series_col(s, "remesh", cycle, "volume_before"),
            va = series_col(s, "remesh", cycle, "volume_after");
     double carried = series_col(s, "remesh", cycle, "surfaces_carried");
-    double fsum = field_sum(s, "contact_force_slip"), dmax = field_max(s, "wear_depth");
+    double fsum = field_reduce(s, "contact_force_slip", 0), dmax = field_reduce(s, "wear_depth", 1);
     printf("cycle %d: %lld tets, volume %.9g -> %.9g (rel %.2e), offset %.3g m, contact total "
            "rel %.2e, max wear_depth %.4g mm, min dihedral %.1f deg\n",
            cycle, (long long)wear_mesh_tet_count(wear_scene_mesh(s)), vb, va, va / vb - 1,
@@ -148,27 +88,21 @@ int main(void) {
   CHECK_OK(ctx, wear_mesh_check(wear_scene_mesh(s)));
 
   /* a checkpoint after the loop loads back with the carried surface and its fields */
-  char path[] = "/tmp/wear_test_remesh_loop_XXXXXX";
-  int fd = mkstemp(path);
-  CHECK(fd >= 0);
-  close(fd);
-  char h5[64], xdmf[64];
-  snprintf(h5, sizeof h5, "%s.h5", path);
-  snprintf(xdmf, sizeof xdmf, "%s.xdmf", path);
-  CHECK_OK(ctx, wear_scene_checkpoint(s, h5));
+  TestScratch tmp;
+  CHECK(test_scratch_make(&tmp, "remesh_loop") == 0);
+  CHECK_OK(ctx, wear_scene_checkpoint(s, tmp.h5));
   WearScene *b = NULL;
-  CHECK_OK(ctx, wear_scene_load(ctx, h5, &b));
+  CHECK_OK(ctx, wear_scene_load(ctx, tmp.h5, &b));
   WearSurface *bt = NULL;
   if (b)
     CHECK_OK(ctx, wear_scene_surface(b, "tool", &bt));
   if (bt) {
     CHECK(wear_surface_tri_count(bt) == wear_surface_tri_count(tool));
-    CHECK_CLOSE(field_sum(b, "contact_force_slip") / total_fs, 1, 1e-12, "checkpointed field");
+    CHECK_CLOSE(field_reduce(b, "contact_force_slip", 0) / total_fs, 1, 1e-12,
+                "checkpointed field");
   }
   wear_scene_destroy(&b);
-  unlink(h5);
-  unlink(xdmf);
-  unlink(path);
+  test_scratch_remove(&tmp);
   wear_scene_destroy(&s);
   wear_ctx_destroy(&ctx);
   CHECK_DONE();
