@@ -223,6 +223,25 @@ void quiet_cgal() {
   (void)once;
 }
 
+// Runs body (which returns a status) with every exception turned into a status and a message;
+// oom says where memory ran out.
+template <typename Body>
+int guarded(char *msg, size_t msglen, const char *oom, Body body) {
+  try {
+    return body();
+  } catch (const Failure &f) {
+    std::snprintf(msg, msglen, "%s", f.what.c_str());
+    return f.status;
+  } catch (const std::bad_alloc &) {
+    std::snprintf(msg, msglen, "out of memory %s", oom);
+    return REMESH_ERR_MEMORY;
+  } catch (const std::exception &e) {
+    return fail_exception(e.what(), msg, msglen);
+  } catch (...) {
+    return fail_exception("unknown exception", msg, msglen);
+  }
+}
+
 }  // namespace
 
 // Boundary nodes off the input surface by more than 0 and less than `tol` (m) are moved onto
@@ -298,7 +317,7 @@ extern "C" int remesh_snap_boundary_nodes(const RemeshSurf *surface, int64_t nbt
                                           const int64_t *tets, double *xyz, double tol,
                                           RemeshVolReport *rep, char *msg, size_t msglen) {
   quiet_cgal();
-  try {
+  return guarded(msg, msglen, "in the boundary snap", [&]() -> int {
     if (!surface || surface->nt < 1 || !rep || nbtris < 0 || ntets < 0 || nnodes < 0 ||
         (nbtris && !btris) || (ntets && !tets) || (nnodes && !xyz))
       throw Failure{REMESH_ERR_ARGUMENT, "snap: a NULL or empty argument"};
@@ -335,17 +354,7 @@ extern "C" int remesh_snap_boundary_nodes(const RemeshSurf *surface, int64_t nbt
     snap_boundary_nodes(tree, b, tets, ntets, xyz, tol, rep);
     msg[0] = 0;
     return REMESH_OK;
-  } catch (const Failure &f) {
-    std::snprintf(msg, msglen, "%s", f.what.c_str());
-    return f.status;
-  } catch (const std::bad_alloc &) {
-    std::snprintf(msg, msglen, "out of memory in the boundary snap");
-    return REMESH_ERR_MEMORY;
-  } catch (const std::exception &e) {
-    return fail_exception(e.what(), msg, msglen);
-  } catch (...) {
-    return fail_exception("unknown exception", msg, msglen);
-  }
+  });
 }
 
 extern "C" int remesh_kept_cells_boundary(int64_t nnodes, const double *xyz,
@@ -355,7 +364,7 @@ extern "C" int remesh_kept_cells_boundary(int64_t nnodes, const double *xyz,
                                           size_t msglen) {
   *nbtris = 0;
   *btris = NULL;
-  try {
+  return guarded(msg, msglen, "for the boundary of the kept tets", [&]() -> int {
     if (nnodes < 4 || ncells < 1 || !xyz || !cells)
       throw Failure{REMESH_ERR_ARGUMENT, "kept cells: fewer than 4 nodes or no cell"};
     for (int64_t i = 0; i < 4 * ncells; i++)
@@ -473,15 +482,7 @@ extern "C" int remesh_kept_cells_boundary(int64_t nnodes, const double *xyz,
     *nbtris = nf;
     msg[0] = 0;
     return REMESH_OK;
-  } catch (const Failure &f) {
-    std::snprintf(msg, msglen, "%s", f.what.c_str());
-    return f.status;
-  } catch (const std::bad_alloc &) {
-    std::snprintf(msg, msglen, "out of memory for the boundary of the kept tets");
-    return REMESH_ERR_MEMORY;
-  } catch (const std::exception &e) {
-    return fail_exception(e.what(), msg, msglen);
-  }
+  });
 }
 
 extern "C" int cgal_tetrahedralise(const RemeshSurf *in, const RemeshVolOptions *opt,
