@@ -21,7 +21,8 @@ faces that meet the soil: the front, the nose's slanted sides and the underside 
 target_edge = e, carrying a smooth hardness field (harder towards the carbide nose) and a linear
 field on the nodes.  Columns as
 for the cylinder, plus the CPU time of the step and the sharp-edge (feature) length before and
-after.  Writes docs/remesh_chisel.csv and docs/remesh_chisel.svg.
+after; a size whose remesh is refused gets a row with the message in `failed` (and is left out
+of the plot).  Writes docs/remesh_chisel.csv and docs/remesh_chisel.svg.
 
 Runs on one core of a shared machine: compare the times with each other, not across machines.
 """
@@ -102,7 +103,7 @@ CHISEL_COLUMNS = ["target_edge_m", "nodes_in", "tets_in", "nodes_out", "tets_out
                   "feature_length_rel_change", "hole_wall_ridges_before_m",
                   "hole_wall_ridges_after_m", "hardness_max_err_HV", "hardness_rms_err_HV",
                   "linear_max_err_interior", "linear_max_err_boundary", "snapped_nodes",
-                  "max_snap_m", "min_dihedral_deg", "max_depth_m", "repeats"]
+                  "max_snap_m", "min_dihedral_deg", "max_depth_m", "repeats", "failed"]
 CHISEL_LENGTH = 0.25  # the chisel's default length (data/tools/chisel.toml): the nose at x = L
 
 
@@ -212,10 +213,20 @@ def run_chisel(levels, repeat):
         worn, depth = worn_chisel(target)
         print(f"worn chisel at {target} m: {worn.node_count} nodes, {worn.tet_count} tets, "
               f"largest depth {depth * 1e3:.3f} mm", flush=True)
-        runs = [chisel_one(worn, target) for _ in range(repeat)]
+        try:
+            runs = [chisel_one(worn, target) for _ in range(repeat)]
+        except pywear.MeshError as e:
+            # a size whose remesh is refused is a result too: recorded, not plotted
+            why = str(e).splitlines()
+            print(f"  remesh refused at {target} m: {why[0]} ... {why[-1]}", flush=True)
+            row = {k: float("nan") for k in CHISEL_COLUMNS}
+            row.update(target_edge_m=target, nodes_in=worn.node_count, tets_in=worn.tet_count,
+                       max_depth_m=depth, repeats=0, failed=" ".join(why))
+            rows.append(row)
+            continue
         row = dict(runs[-1], time_s=statistics.median(r["time_s"] for r in runs),
                    cpu_s=statistics.median(r["cpu_s"] for r in runs), max_depth_m=depth,
-                   repeats=repeat)
+                   repeats=repeat, failed="")
         rows.append(row)
         print(" ".join(f"{k}={row[k]:.4g}" if isinstance(row[k], float) else f"{k}={row[k]}"
                        for k in CHISEL_COLUMNS), flush=True)
@@ -229,7 +240,7 @@ def chisel_svg(rows, path):
                [("hardness_max_err_HV", "#c00", "max"), ("hardness_rms_err_HV", "#06c", "rms")]),
               ("tets after remesh", "remesh time (s)", "tets_out",
                [("cpu_s", "#c00", "CPU"), ("time_s", "#06c", "wall")])]
-    _panels_svg(rows, panels, path, W, H, M)
+    _panels_svg([r for r in rows if not r["failed"]], panels, path, W, H, M)
 
 
 def _panels_svg(rows, panels, path, W, H, M):
