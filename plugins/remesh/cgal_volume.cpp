@@ -210,6 +210,24 @@ struct Graded_size {
   }
 };
 
+// The surface as a Surface_mesh; a triangle with a node out of range or one that makes it
+// non-manifold is refused, named with `who` before "triangle N".
+void surface_mesh(const RemeshSurf *in, Mesh &sm, const std::string &who) {
+  for (int64_t i = 0; i < in->nv; i++)
+    sm.add_vertex(Point(in->xyz[3 * i], in->xyz[3 * i + 1], in->xyz[3 * i + 2]));
+  for (int64_t t = 0; t < in->nt; t++) {
+    const int64_t *c = in->tris + 3 * t;
+    for (int k = 0; k < 3; k++)
+      if (c[k] < 0 || c[k] >= in->nv)
+        throw Failure{REMESH_ERR_MESH, who + "triangle " + std::to_string(t) +
+                                         " has a node out of range"};
+    if (sm.add_face(V((Mesh::size_type)c[0]), V((Mesh::size_type)c[1]),
+                    V((Mesh::size_type)c[2])) == Mesh::null_face())
+      throw Failure{REMESH_ERR_MESH, who + "triangle " + std::to_string(t) +
+                                       " makes the surface non-manifold"};
+  }
+}
+
 int fail_exception(const char *what, char *msg, size_t len) {
   std::snprintf(msg, len, "CGAL Mesh_3 failed: %s", what);
   return REMESH_ERR_MESH;
@@ -248,8 +266,8 @@ int guarded(char *msg, size_t msglen, const char *oom, Body body) {
 // it; a move after which a tet at the node is not positive is undone (that node keeps Mesh_3's
 // position).  Undoing is repeated until every tet at a moved node is positive: an undo can turn
 // over a tet that passed before, when the tet's other moved node stays moved (a sliver whose
-// two off-surface nodes go opposite ways).  Each pass undoes at least one node and Mesh_3's
-// positions make every tet positive, so it ends.
+// two off-surface nodes go opposite ways).  Each pass that finds such a tet undoes at least one
+// node, so it ends; a tet with all its nodes undone is as Mesh_3 left it.
 static void snap_boundary_nodes(const Tree &tree, const std::vector<int64_t> &btris,
                                 const int64_t *tets, int64_t ntets, double *xyz, double tol,
                                 RemeshVolReport *rep) {
@@ -335,19 +353,7 @@ extern "C" int remesh_snap_boundary_nodes(const RemeshSurf *surface, int64_t nbt
                                           std::to_string(tets[i]) + ", outside 0.." +
                                           std::to_string(nnodes - 1)};
     Mesh sm;
-    for (int64_t i = 0; i < surface->nv; i++)
-      sm.add_vertex(Point(surface->xyz[3 * i], surface->xyz[3 * i + 1], surface->xyz[3 * i + 2]));
-    for (int64_t t = 0; t < surface->nt; t++) {
-      const int64_t *c = surface->tris + 3 * t;
-      for (int k = 0; k < 3; k++)
-        if (c[k] < 0 || c[k] >= surface->nv)
-          throw Failure{REMESH_ERR_MESH, "snap: surface triangle " + std::to_string(t) +
-                                           " has a node out of range"};
-      if (sm.add_face(V((Mesh::size_type)c[0]), V((Mesh::size_type)c[1]),
-                      V((Mesh::size_type)c[2])) == Mesh::null_face())
-        throw Failure{REMESH_ERR_MESH, "snap: surface triangle " + std::to_string(t) +
-                                         " makes the surface non-manifold"};
-    }
+    surface_mesh(surface, sm, "snap: surface ");
     Tree tree(faces(sm).first, faces(sm).second, sm);
     tree.accelerate_distance_queries();
     std::vector<int64_t> b(btris, btris + 3 * nbtris);
@@ -529,18 +535,7 @@ extern "C" int cgal_tetrahedralise_report(const RemeshSurf *in, const RemeshVolO
       throw Failure{REMESH_ERR_RANGE, "graded size field: facet_size, cell_size and "
                                       "facet_distance must be positive (the field's caps)"};
     Mesh sm;
-    for (int64_t i = 0; i < in->nv; i++)
-      sm.add_vertex(Point(in->xyz[3 * i], in->xyz[3 * i + 1], in->xyz[3 * i + 2]));
-    for (int64_t t = 0; t < in->nt; t++) {
-      const int64_t *c = in->tris + 3 * t;
-      for (int k = 0; k < 3; k++)
-        if (c[k] < 0 || c[k] >= in->nv)
-          throw Failure{REMESH_ERR_MESH, "triangle " + std::to_string(t) + " has a node out of range"};
-      if (sm.add_face(V((Mesh::size_type)c[0]), V((Mesh::size_type)c[1]),
-                      V((Mesh::size_type)c[2])) == Mesh::null_face())
-        throw Failure{REMESH_ERR_MESH, "triangle " + std::to_string(t) +
-                                         " makes the surface non-manifold"};
-    }
+    surface_mesh(in, sm, "");
     if (!CGAL::is_closed(sm))
       throw Failure{REMESH_ERR_MESH, "the surface to tetrahedralise is not closed"};
     std::vector<std::vector<Point>> lines = feature_polylines(in, opt->feature_angle, opt->corner_angle);
