@@ -190,8 +190,9 @@ int wear_scene_add_field(WearScene *scene, const char *name, const char *unit, i
   WEAR_CHECK(ctx, !unit || strlen(unit) < sizeof((WearField *)0)->unit, WEAR_ERR_ARGUMENT,
              "field '%s': unit '%s' longer than %zu characters", name, unit,
              sizeof((WearField *)0)->unit - 1);
-  WEAR_CHECK(ctx, ncomp >= 1 && ncomp <= 64, WEAR_ERR_RANGE,
-             "field '%s': ncomp = %d components: must be in [1, 64]", name, ncomp);
+  WEAR_CHECK(ctx, ncomp >= 1 && ncomp <= WEAR_FIELD_NCOMP_MAX, WEAR_ERR_RANGE,
+             "field '%s': ncomp = %d components: must be in [1, %d]", name, ncomp,
+             WEAR_FIELD_NCOMP_MAX);
   int64_t count;
   WEAR_CALL(wear_scene_entity_count(scene, location, surface, &count));
   for (int i = 0; i < scene->nfields; i++) {

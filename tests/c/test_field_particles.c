@@ -451,6 +451,17 @@ static void test_fields(WearCtx *ctx) {
   CHECK(g == f);
   check_field(g, "contacts", WEAR_LOC_PARTICLE, 1, 25);
   CHECK(wear_scene_field_count(scene) == 6);
+  /* The component limit (a DEM contact-history row takes 2 + 7 per contact): the largest is
+   * accepted, one more and none are refused naming the range. */
+  CHECK_OK(ctx, wear_scene_add_field(scene, "wide", "1", WEAR_LOC_PARTICLE, WEAR_FIELD_NCOMP_MAX,
+                                     NULL, &f));
+  check_field(f, "wide", WEAR_LOC_PARTICLE, WEAR_FIELD_NCOMP_MAX, 25);
+  CHECK_FAILS(ctx, wear_scene_add_field(scene, "wider", "1", WEAR_LOC_PARTICLE,
+                                        WEAR_FIELD_NCOMP_MAX + 1, NULL, &g),
+              WEAR_ERR_RANGE, "must be in [1, 256]");
+  CHECK_FAILS(ctx, wear_scene_add_field(scene, "none", "1", WEAR_LOC_PARTICLE, 0, NULL, &g),
+              WEAR_ERR_RANGE, "ncomp = 0");
+  CHECK(wear_scene_field_count(scene) == 7);
   wear_scene_destroy(&scene);
 }
 

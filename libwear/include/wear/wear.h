@@ -28,6 +28,8 @@ extern "C" {
 /* Plugin ABI version: a module built against another value is refused. */
 #define WEAR_PLUGIN_ABI 1
 #define WEAR_NAME_MAX 64
+/* Most components of one field (the DEM's contact histories take 2 + 7 per contact: 36). */
+#define WEAR_FIELD_NCOMP_MAX 256
 
 /* ---- status codes ------------------------------------------------------------------------
  * The one list of codes; their messages live in libwear/src/error.c, indexed by code, and
