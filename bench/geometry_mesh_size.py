@@ -15,6 +15,15 @@ centre only).
     PYTHONPATH=build WEAR_PLUGIN_PATH=build/plugins/geometry WEAR_DATA_PATH=data \\
         python3 bench/geometry_mesh_size.py [--quick] [--repeat N] [--brs [--full-sweep]]
         python3 bench/geometry_mesh_size.py --brs --only 10/2/45/10   # chosen points, printed
+    python3 bench/geometry_mesh_size.py --brs --suite     # the 41 at the test suite's settings
+    python3 bench/geometry_mesh_size.py --stages          # where one point's time goes
+
+--suite: the design at the settings of tests/c/plugins_geometry/brs_design.h (the smaller
+plate and coarser field the suite's geometry_brs_design_* tests use), docs/
+geometry_bench_brs_suite.csv.  --stages: for a few points (--only, default three), at the
+suite's and the previous coarse settings, the process time of the surface alone (rib
+polygons, corefinement, the plugin's surface check), of the tet mesh without sliver
+perturbation and with it (docs/geometry_bench_brs_stages.csv).
 
 Runs on one core of a shared machine: compare the times with each other, not across machines.
 """
@@ -144,13 +153,18 @@ def svg(rows, path):
         f.write("\n".join(out) + "\n")
 
 
-# --brs: the ribbed sweep, on the test's smaller sweep (tests/c/plugins_geometry/
-# test_geometry_brs_mesh.c: span 0.12 m, chord 0.05 m, neck 0.03 m; the same ribs, fewer of
-# them) unless --full-sweep.  Coarse settings of the design runs: 12 mm, graded 0.5, sliver
+# --brs: the ribbed sweep, on a smaller sweep (span 0.12 m, chord 0.05 m, neck 0.03 m; the same
+# ribs, fewer of them; the suite's test used it until it ran all 41 points) unless --full-sweep
+# (or --suite: the suite's still smaller plate).  Coarse settings of the design runs: 12 mm, graded 0.5, sliver
 # perturbation (exudation is refused with a graded field, docs/geometry.md).
 SMALL_SWEEP = dict(span=0.12, chord=0.05, neck_length=0.03)
 BRS_CENTRE = dict(phi=0.01, h=0.00125, theta=45.0, lam=0.0055)
 BRS_COARSE = dict(target_edge=0.012, grading=0.5, perturb=True, exude=False)
+# the test suite's settings (tests/c/plugins_geometry/brs_design.h, BRS_SUITE): the coarse
+# field above on the smallest plate that holds one rib on each wing at all 41 points (span
+# 0.06 m: the 15 mm ribs at 45 deg need it; chord 0.05 m: the 15 mm ribs across the travel)
+SUITE_SWEEP = dict(span=0.06, chord=0.05, neck_length=0.02, rib_margin=0.003)
+SUITE_MESH = BRS_COARSE
 # scalar against graded at the design's centre, at equal fineness on the ribs: the same
 # protecting balls (edge_size, half the rib height) in every row
 BRS_COMPARE = [
@@ -207,7 +221,7 @@ def off_surface(mesh, nodes, tris):
 
 def brs_one(case, ribs, params):
     surf = geometry.build("sweep", ribbed=True, tetrahedralise=False, **ribs,
-                          **{k: v for k, v in params.items() if k in SMALL_SWEEP}).surface
+                          **{k: v for k, v in params.items() if k in SUITE_SWEEP}).surface
     nodes, tris = np.asarray(surf[0], dtype=float), np.asarray(surf[1])
     c0, w0 = time.process_time(), time.perf_counter()
     tool = geometry.build("sweep", ribbed=True, **ribs, **params)
@@ -242,10 +256,11 @@ def brs_corners():
     return out
 
 
-def run_brs(quick, full_sweep, only=None):
-    plate = {} if full_sweep else SMALL_SWEEP
+def run_brs(quick, full_sweep, only=None, suite=False):
+    plate = {} if full_sweep else SUITE_SWEEP if suite else SMALL_SWEEP
+    coarse = BRS_COARSE
     rows = []
-    for label, params in ([] if only else BRS_COMPARE[:2] if quick else BRS_COMPARE):
+    for label, params in ([] if only or suite else BRS_COMPARE[:2] if quick else BRS_COMPARE):
         rows.append(brs_one(label, BRS_CENTRE, dict(**plate, **params)))
     design = []
     for run in geometry.box_behnken(center_points=1) + brs_corners():
@@ -257,7 +272,8 @@ def run_brs(quick, full_sweep, only=None):
         design = [r for r in design if brs_label(r) in only]
     for run in design:
         try:
-            rows.append(brs_one("design", run, dict(**plate, **BRS_COARSE)))
+            mesh = SUITE_MESH if suite else coarse
+            rows.append(brs_one("design", run, dict(**plate, **mesh)))
         except Exception as err:  # a refused mesh is a result too: an invalid row, the reason
             print(f"{brs_label(run)}: {err}", file=sys.stderr, flush=True)
             row = {k: float("nan") for k in BRS_COLUMNS}
@@ -267,20 +283,52 @@ def run_brs(quick, full_sweep, only=None):
     return rows
 
 
+STAGE_POINTS = ["10/1.25/45/5.5", "10/0.5/45/1", "5/0.5/0/1"]
+STAGE_COLUMNS = ["settings", "point", "ribs", "tets", "surface_cpu_s", "mesh3_cpu_s",
+                 "perturb_cpu_s", "total_cpu_s"]
+
+
+def brs_stages(only):
+    """Process time of the surface alone, of the tets without perturbation (less the surface)
+    and of the perturbation (with it, less without), per point and settings."""
+    design = [r for r in geometry.box_behnken(center_points=1) + brs_corners()]
+    runs = [r for r in design if brs_label(r) in (only or STAGE_POINTS)]
+    runs = list({brs_label(r): r for r in runs}.values())
+    settings = [("suite", SUITE_SWEEP, SUITE_MESH), ("previous", SMALL_SWEEP, BRS_COARSE)]
+    rows = []
+    for name, plate, mesh in settings:
+        for run in runs:
+            if name == "previous" and not only and brs_label(run) == "5/0.5/0/1":
+                continue  # 40 s of CPU at the previous settings (docs/geometry.md): left out
+            cpu = []
+            for params in (dict(tetrahedralise=False), dict(mesh, perturb=False), mesh):
+                c0 = time.process_time()
+                tool = geometry.build("sweep", ribbed=True, **run, **plate, **params)
+                cpu.append(time.process_time() - c0)
+            row = {"settings": name, "point": brs_label(run), "ribs": int(tool.info["ribs"]),
+                   "tets": tool.mesh.tet_count, "surface_cpu_s": cpu[0],
+                   "mesh3_cpu_s": cpu[1] - cpu[0], "perturb_cpu_s": cpu[2] - cpu[1],
+                   "total_cpu_s": cpu[2]}
+            rows.append(row)
+            print(", ".join(f"{k}={row[k]:.4g}" if isinstance(row[k], float) else
+                            f"{k}={row[k]}" for k in STAGE_COLUMNS), file=sys.stderr, flush=True)
+    return rows
+
+
 def brs_label(r):
     """phi/h/theta/lambda in mm, mm, deg, mm: 10/1.25/45/5.5 for the design's centre."""
     return f'{r["phi"] * 1e3:g}/{r["h"] * 1e3:g}/{r["theta"]:g}/{r["lam"] * 1e3:g}'
 
 
-def brs_svg(rows, path):
+def brs_svg(rows, path, settings="graded 0.5 to 12 mm"):
     """Per design point (in order): tets (bars) and process time (dots), log scale."""
     pts = [r for r in rows if r["case"] == "design"]
     W, H, PAD = 880, 320, 60
     out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{H + 40}" '
            'font-family="sans-serif" font-size="11">',
            '<rect width="100%" height="100%" fill="white"/>',
-           f'<text x="{W / 2}" y="16" text-anchor="middle">ribbed sweep, graded field at '
-           f'12 mm: tets (bars, left) and process time [s] (dots, right) per design point</text>',
+           f'<text x="{W / 2}" y="16" text-anchor="middle">ribbed sweep, {settings}: tets '
+           '(bars, left) and process time [s] (dots, right) per design point</text>',
            f'<rect x="{PAD}" y="20" width="{W - 2 * PAD}" height="{H - PAD}" fill="none" '
            'stroke="black"/>']
     lt = [math.log10(r["tets"]) for r in pts]
@@ -327,23 +375,40 @@ def main():
     ap.add_argument("--only", nargs="+", metavar="PHI/H/THETA/LAM",
                     help="--brs: only these design points (mm, mm, deg, mm, e.g. 10/2/45/10), "
                          "printed; the documented table and plot are not written")
+    ap.add_argument("--suite", action="store_true",
+                    help="--brs: the design at the test suite's settings (brs_design.h)")
+    ap.add_argument("--stages", action="store_true",
+                    help="where the time of a design point goes (see above)")
     ap.add_argument("--out", default=os.path.join(os.path.dirname(__file__), "..", "docs"))
     a = ap.parse_args()
+    if a.stages:
+        rows = brs_stages(set(a.only) if a.only else None)
+        csv_path = os.path.join(a.out, "geometry_bench_brs_stages.csv")
+        with open(csv_path, "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=STAGE_COLUMNS)
+            w.writeheader()
+            for r in rows:
+                w.writerow({k: (f"{v:.4g}" if isinstance(v, float) else v) for k, v in r.items()})
+        print(f"wrote {csv_path}")
+        return
     if a.brs and a.only:
-        rows = run_brs(False, a.full_sweep, set(a.only))
+        rows = run_brs(False, a.full_sweep, set(a.only), a.suite)
         print(f"{sum(r['valid'] for r in rows)} of {len(rows)} valid")
         return
     if a.brs:
-        rows = run_brs(a.quick, a.full_sweep)
-        csv_path = os.path.join(a.out, "geometry_bench_brs.csv")
+        rows = run_brs(a.quick, a.full_sweep, suite=a.suite)
+        csv_path = os.path.join(a.out, "geometry_bench_brs_suite.csv" if a.suite else
+                                "geometry_bench_brs.csv")
         with open(csv_path, "w", newline="") as f:
             w = csv.DictWriter(f, fieldnames=BRS_COLUMNS)
             w.writeheader()
             for r in rows:
                 w.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items()})
-        brs_svg(rows, os.path.join(a.out, "geometry_bench_brs.svg"))
+        brs_svg(rows, os.path.join(a.out, "geometry_bench_brs_suite.svg" if a.suite else
+                                   "geometry_bench_brs.svg"),
+                "the suite's plate, graded 0.5 to 12 mm" if a.suite else "graded 0.5 to 12 mm")
         design = [r for r in rows if r["case"] == "design"]
-        print(f"wrote {csv_path} and geometry_bench_brs.svg; "
+        print(f"wrote {csv_path} and its .svg; "
               f"{sum(r['valid'] for r in design)} of {len(design)} design points valid")
         return
     rows = run(a.quick, a.repeat)

@@ -11,8 +11,19 @@ foreach name, src : geometry_tests
     continue
   endif
   exe = executable('test_geometry_' + name, src, dependencies: [wear_dep, m_dep])
-  # brs_mesh: ~20 s of CPU, minutes of wall time on a loaded machine
   test('geometry_' + name, exe, env: test_env, suite: 'plugins',
-    timeout: name == 'brs_mesh' ? 300 : 120,
+    timeout: name == 'brs_mesh' ? 180 : 120,
     depends: [wear_plugin_geometry])
+endforeach
+
+# Every point of seed 001's Box-Behnken design and every corner of its factor box (41 ribbed
+# sweeps) tetrahedralised and checked, in parts that run side by side: each part ~20 s of
+# CPU (docs/geometry.md), minutes of wall time on a loaded machine
+brs_design_parts = 4
+brs_design = executable('test_geometry_brs_design', 'test_geometry_brs_design.c',
+  dependencies: [wear_dep, m_dep])
+foreach k : range(1, brs_design_parts + 1)
+  test('geometry_brs_design_@0@of@1@'.format(k, brs_design_parts), brs_design,
+    args: [k.to_string(), brs_design_parts.to_string()], env: test_env, suite: 'plugins',
+    is_parallel: true, timeout: 300, depends: [wear_plugin_geometry])
 endforeach
