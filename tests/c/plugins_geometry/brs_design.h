@@ -119,13 +119,15 @@ static inline int brs_check_point(WearCtx *ctx, const double x[4], const BrsSett
     CHECK_OK(ctx, wear_mesh_quality(m, &q));
     const int64_t defects = solid_boundary_defects(m);
     /* Mesh_3 puts boundary nodes on the input triangles by intersecting segments with them in
-     * double precision (~1e-16 m on a 0.1 m part); 1e-9 m is 2e-6 of the lowest rib */
+     * double precision, the plugin snaps the few it leaves nanometres off (measured <= 6e-14 m
+     * over the 41 points); 1e-9 m is 2e-6 of the lowest rib */
     const double off = solid_boundary_off_surface(m, wear_surface_nodes(sf),
                                                   wear_surface_tri_count(sf),
                                                   wear_surface_tris(sf), 1e-9);
     /* flat faces and every sharp edge protected, so the facets lie in the input faces except
-     * at the wings' 35 degree tips, where a few facets chord the wedge (measured <= 4.4e-6 of
-     * the volume over the 41 points at 12 mm); 1e-5 is far below one rib (>= 1e-3 of it) */
+     * at the wings' 35 degree tips, where a few facets chord the wedge (measured <= 8.8e-6 of
+     * the volume over the 41 points, at 5/2/45/5.5 mm; round-off, ~1e-14, at 36 of them);
+     * 1e-5 is far below one rib (>= 1.9e-3 of the suite's plate) */
     const double rel = (vm - vs) / vs;
     /* the union's volume against the closed form (plate + rib footprints x height):
      * corefinement rounds its new points, 1e-9 as in test_geometry_sweep.c */
@@ -140,8 +142,8 @@ static inline int brs_check_point(WearCtx *ctx, const double x[4], const BrsSett
     const double rib_exact = test_series(ss, "area_rib");
     rib_rel = (test_region_area(m, "rib") - rib_exact) / rib_exact;
     /* the rib's faces are flat with protected edges, so its boundary triangles tile them
-     * exactly: round-off of ~1e4 triangle areas (measured <= 1.2e-13); a rib wall chorded
-     * or lost would be >= 1e-3 of the area */
+     * exactly: round-off of ~1e4 triangle areas (measured <= 3.9e-14 over the 41 points);
+     * a rib wall chorded or a rib lost would be >= 1e-3 of the area */
     regions_ok &= fabs(rib_rel) <= 1e-9;
     bad = q.ninverted || q.ndegenerate || defects || !(off <= 1e-9) || !(fabs(rel) <= 1e-5) ||
           !vol_ok || !regions_ok || !(q.min_dihedral_deg > min_dihedral_floor);
