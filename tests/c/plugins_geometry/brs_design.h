@@ -1,7 +1,7 @@
 /* Seed 001's ribbed sweep (BRS) at the points of its Box-Behnken design and the corners of its
  * factor box, tetrahedralised at the suite's coarse settings, each checked to be a valid
- * closed solid bounded by its input surface.  Shared by test_geometry_brs_design.c (every
- * point, in parts) and test_geometry_brs_mesh.c (determinism, bad input). */
+ * closed solid bounded by its input surface.  Shared by test_geometry_brs_design.c (the
+ * design: the suite's parts and the rest) and test_geometry_brs_mesh.c (determinism). */
 #ifndef WEAR_BRS_DESIGN_H
 #define WEAR_BRS_DESIGN_H
 #include "geometry_test.h"
