@@ -1,5 +1,5 @@
 # Tests of the geometry plugin (CGAL), through the public scene API (suite 'plugins').  All
-# deterministic (fixed dimensions, fixed seed); each stays well under 60 s on two shared cores.
+# deterministic (fixed dimensions, fixed seed); each stays under 40 s of CPU.
 geometry_tests = {
   'chisel': 'test_geometry_chisel.c',
   'sweep': 'test_geometry_sweep.c',
@@ -16,9 +16,10 @@ foreach name, src : geometry_tests
     depends: [wear_plugin_geometry])
 endforeach
 
-# Every point of seed 001's Box-Behnken design and every corner of its factor box (41 ribbed
-# sweeps) tetrahedralised and checked, in parts that run side by side: each part ~20 s of
-# CPU (docs/geometry.md), minutes of wall time on a loaded machine
+# Seed 001's Box-Behnken design and the corners of its factor box tetrahedralised and checked:
+# the 32 of the 41 points that fit the suite's 150 s of CPU, in parts that run side by side,
+# each ~36 s of CPU (docs/geometry.md), 2.5 min of wall time at load 12; the other 9:
+# test_geometry_brs_design rest
 brs_design_parts = 4
 brs_design = executable('test_geometry_brs_design', 'test_geometry_brs_design.c',
   dependencies: [wear_dep, m_dep])
