@@ -16,11 +16,11 @@ centre only).
         python3 bench/geometry_mesh_size.py [--quick] [--repeat N] [--brs [--full-sweep]]
         python3 bench/geometry_mesh_size.py --brs --only 10/2/45/10   # chosen points, printed
     python3 bench/geometry_mesh_size.py --brs --suite     # the 41 at the test suite's settings
-    python3 bench/geometry_mesh_size.py --stages          # where one point's time goes
+    python3 bench/geometry_mesh_size.py --stages          # where a point's time goes
 
 --suite: the design at the settings of tests/c/plugins_geometry/brs_design.h (the smaller
-plate and coarser field the suite's geometry_brs_design_* tests use), docs/
-geometry_bench_brs_suite.csv.  --stages: for a few points (--only, default three), at the
+plate the suite's geometry_brs_design_* tests use, the same field), docs/
+geometry_bench_brs_suite.csv and .svg.  --stages: for a few points (--only, default three), at the
 suite's and the previous coarse settings, the process time of the surface alone (rib
 polygons, corefinement, the plugin's surface check), of the tet mesh without sliver
 perturbation and with it (docs/geometry_bench_brs_stages.csv).
@@ -238,8 +238,8 @@ def brs_one(case, ribs, params):
            "inverted": q["ninverted"], "flat": q["ndegenerate"],
            "min_dihedral_deg": info["min_dihedral"], "max_radius_edge": info["max_radius_edge"],
            "ribs": int(info["ribs"])}
-    # the checks of tests/c/plugins_geometry/test_geometry_brs_mesh.c (its tolerances, its
-    # reasons): a valid closed solid on the input surface, with the surface's volume
+    # the solid checks of tests/c/plugins_geometry/brs_design.h (its tolerances, its reasons):
+    # a valid closed solid on the input surface, with the surface's volume
     row["valid"] = int(row["boundary_defects"] == 0 and row["inverted"] == 0 and
                        row["flat"] == 0 and row["off_surface_m"] <= 1e-9 and
                        abs(row["volume_rel_error"]) <= 1e-5)
