@@ -7,10 +7,11 @@
  *   test_geometry_brs_design rest   the points left out of the suite for its CPU budget
  *
  * The suite's points are the most that fit SUITE_BUDGET seconds of CPU by the measured cost
- * of each (cheapest first): 41 take ~275 s, over the budget, because Mesh_3's sliver perturber
- * (no time limit, no target angle: 76 % of one point's time, docs/geometry.md) does not
- * shrink with the plate.  The parts are balanced by the same costs; which point runs in which
- * part changes no result. */
+ * of each (cheapest first): 41 take ~275 s, over the budget, because the protecting balls are
+ * as small as the ribs make them (half of h or lambda) and Mesh_3's sliver perturber (no time
+ * limit, no target angle) keeps raising angles already far above the floor (up to 76 % of a
+ * point's time, docs/geometry.md).  The parts are balanced by the same costs; which point runs
+ * in which part changes no result. */
 #include "brs_design.h"
 
 /* process time (s) of each point at BRS_SUITE, in brs_design_points' order, measured on the
