@@ -127,7 +127,8 @@ static inline int brs_check_point(WearCtx *ctx, const double x[4], const BrsSett
     /* flat faces and every sharp edge protected, so the facets lie in the input faces except
      * at the wings' 35 degree tips, where a few facets chord the wedge (measured <= 8.8e-6 of
      * the volume over the 41 points, at 5/2/45/5.5 mm; round-off, ~1e-14, at 36 of them);
-     * 1e-5 is far below one rib (>= 1.9e-3 of the suite's plate) */
+     * 2e-5 of the suite's plate is the absolute volume 1e-5 was of the bench's plate (twice as
+     * big), and far below one rib (>= 1.9e-3 of the suite's plate) */
     const double rel = (vm - vs) / vs;
     /* the union's volume against the closed form (plate + rib footprints x height):
      * corefinement rounds its new points, 1e-9 as in test_geometry_sweep.c */
@@ -145,7 +146,7 @@ static inline int brs_check_point(WearCtx *ctx, const double x[4], const BrsSett
      * exactly: round-off of ~1e4 triangle areas (measured <= 3.9e-14 over the 41 points);
      * a rib wall chorded or a rib lost would be >= 1e-3 of the area */
     regions_ok &= fabs(rib_rel) <= 1e-9;
-    bad = q.ninverted || q.ndegenerate || defects || !(off <= 1e-9) || !(fabs(rel) <= 1e-5) ||
+    bad = q.ninverted || q.ndegenerate || defects || !(off <= 1e-9) || !(fabs(rel) <= 2e-5) ||
           !vol_ok || !regions_ok || !(q.min_dihedral_deg > min_dihedral_floor);
     *worst = fmin(*worst, q.min_dihedral_deg);
     printf("phi %5.4g h %6.4g lam %5.4g theta %4.3g: %2.0f ribs %7lld nodes %7lld tets, volume "

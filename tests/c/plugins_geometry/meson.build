@@ -17,14 +17,13 @@ foreach name, src : geometry_tests
 endforeach
 
 # Seed 001's Box-Behnken design and the corners of its factor box tetrahedralised and checked:
-# the 32 of the 41 points that fit the suite's 150 s of CPU, in parts that run side by side,
-# each ~36 s of CPU (docs/geometry.md), 2.5 min of wall time at load 12; the other 9:
-# test_geometry_brs_design rest
-brs_design_parts = 4
+# all 41 points, ~275 s of CPU in all (measured at load 11-15), in parts that run side by side,
+# each ~35 s of CPU (docs/geometry.md)
+brs_design_parts = 8
 brs_design = executable('test_geometry_brs_design', 'test_geometry_brs_design.c',
   dependencies: [wear_dep, m_dep])
 foreach k : range(1, brs_design_parts + 1)
   test('geometry_brs_design_@0@of@1@'.format(k, brs_design_parts), brs_design,
     args: [k.to_string(), brs_design_parts.to_string()], env: test_env, suite: 'plugins',
-    is_parallel: true, timeout: 300, depends: [wear_plugin_geometry])
+    is_parallel: true, timeout: 600, depends: [wear_plugin_geometry])
 endforeach

@@ -6,12 +6,12 @@
  *                                   by side)
  *   test_geometry_brs_design rest   the points left out of the suite for its CPU budget
  *
- * The suite's points are the most that fit SUITE_BUDGET seconds of CPU by the measured cost
- * of each (cheapest first): 41 take ~275 s, over the budget, because the protecting balls are
- * as small as the ribs make them (half of h or lambda) and Mesh_3's sliver perturber (no time
- * limit, no target angle) keeps raising angles already far above the floor (up to 76 % of a
- * point's time, docs/geometry.md).  The parts are balanced by the same costs; which point runs
- * in which part changes no result. */
+ * The suite runs all 41 (SUITE_BUDGET above their total): ~275 s of CPU at load 11-15, in
+ * parts side by side, because the protecting balls are as small as the ribs make them (half
+ * of h or lambda) and Mesh_3's sliver perturber (no time limit, no target angle) keeps raising
+ * angles already far above the floor (up to 76 % of a point's time, docs/geometry.md).  A
+ * smaller SUITE_BUDGET leaves the costliest out (then run by 'rest').  The parts are balanced
+ * by the measured costs; which point runs in which part changes no result. */
 #include "brs_design.h"
 
 /* process time (s) of each point at BRS_SUITE, in brs_design_points' order, measured on the
@@ -24,7 +24,8 @@ static const double COST[BRS_NPOINTS] = {
     /* 24 */  2.3, 19.4,  5.6,  6.7, 21.7, 22.0,  9.0,  6.3,
     /* 32 */  4.5,  7.6,  5.7,  5.8,  2.5,  6.0,  9.2,  2.3,
     /* 40 */  3.5};
-#define SUITE_BUDGET 150.0
+/* the issue asks the suite to run the whole design: above the 41 points' total */
+#define SUITE_BUDGET 1e9
 
 /* order[]: the points by cost, costliest first (ties: the lower number first) */
 static void by_cost(int order[BRS_NPOINTS]) {
