@@ -12,6 +12,9 @@
 #include <string.h>
 
 #include "dem.h"
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 static const WearParamSpec params[] = {
   {"time_step_fraction", WEAR_PARAM_REAL, "1", 0.15, NULL, 0, 100, 1, 0, NULL,
@@ -378,15 +381,9 @@ static int rebuild(DemState *s, const DemArrays *a, const double *xb, double tb,
   return WEAR_OK;
 }
 
-static int need_rebuild(const DemState *s, const DemArrays *a) {
-  double dp = 0, ds = 0; /* max is exact in any order: threads change nothing */
-#pragma omp parallel for schedule(static) num_threads(s->threads) if (s->threads > 1) \
-    reduction(max : dp)
-  for (int64_t i = 0; i < a->n; i++) {
-    double d[3] = {a->x[3 * i] - s->x_ref[3 * i], a->x[3 * i + 1] - s->x_ref[3 * i + 1],
-                   a->x[3 * i + 2] - s->x_ref[3 * i + 2]};
-    dp = fmax(dp, dem_dot(d, d));
-  }
+/* Largest squared displacement of a surface node since the last rebuild. */
+static double surface_shift2(const DemState *s) {
+  double ds = 0;
   for (int k = 0; k < s->nsurf; k++) {
     const DemSurface *S = &s->surfs[k];
     for (int64_t v = 0; v < S->nnodes; v++) {
@@ -395,9 +392,24 @@ static int need_rebuild(const DemState *s, const DemArrays *a) {
       ds = fmax(ds, dem_dot(d, d));
     }
   }
-  dp = sqrt(dp);
-  ds = sqrt(ds);
+  return ds;
+}
+
+/* The skin is used up: from the largest squared displacements of a particle and of a surface
+ * node since the last rebuild (a max is exact in any order: threads change nothing). */
+static int rebuild_due(const DemState *s, double dp2, double ds2) {
+  const double dp = sqrt(dp2), ds = sqrt(ds2);
   return 2 * dp > s->skin || dp + ds > s->skin;
+}
+
+static int need_rebuild(const DemState *s, const DemArrays *a) {
+  double dp = 0;
+  for (int64_t i = 0; i < a->n; i++) {
+    double d[3] = {a->x[3 * i] - s->x_ref[3 * i], a->x[3 * i + 1] - s->x_ref[3 * i + 1],
+                   a->x[3 * i + 2] - s->x_ref[3 * i + 2]};
+    dp = fmax(dp, dem_dot(d, d));
+  }
+  return rebuild_due(s, dp, surface_shift2(s));
 }
 
 static int nonfinite(WearEffect *e, DemState *s, const DemArrays *a) {
@@ -463,6 +475,98 @@ static int history_error(WearEffect *e, int rc, const char *what) {
                            "id or -1 - wall, ht (m, 3), hr (N m, 3)), at most k slots used and "
                            "no particle its own partner; give another name or '' for none",
                            name, what);
+}
+
+/* The sub-steps of an outer step with threads > 1, all in one parallel region, so that the
+ * threads are woken once per outer step instead of once per phase (a thread that waits
+ * without spinning, OMP_WAIT_POLICY=passive, sleeps at every join; docs/dem_performance.md).
+ * The serial loop's phases in the same order, with these synchronisation points per sub-step:
+ *   1. one thread moves the surfaces to the new time (and measures their shift since the last
+ *      rebuild) while all kick and drift their static share of the particles, each keeping
+ *      its largest displacement: barrier 1 (the rebuild check needs all of them);
+ *   2. every thread takes the max over the threads' shares (the same answer on every thread);
+ *      on a rebuild, one thread rebuilds while the others wait (rare: every ~100 steps);
+ *   3. the force evaluation, dem_forces_team: the gather when the caller's order is not local
+ *      (a barrier), the cross pairs (barrier 2), the blocks (barrier 3), the walls pass
+ *      (barrier 4: every force complete);
+ *   4. one thread joins the wall histories and adds to the tool's accumulators while all kick
+ *      their share (the same static share as in 1, so the next sub-step's kick and drift need
+ *      no barrier before them: a particle stays on its thread); every 64 sub-steps and at the
+ *      last, a barrier and the non-finite check by one thread (two more).
+ * Four per sub-step then, against fifteen with one parallel region per phase (six regions, a
+ * wake-up and a join each, and three barriers inside them).  Every number goes through the
+ * serial loop's expressions in the serial order, so the result is bit-identical to threads =
+ * 1.  Errors are noted by the thread that meets them and acted on by all after a barrier. */
+static int substeps_team(WearEffect *e, DemState *s, DemArrays *a, int64_t nsub, double dt,
+                         double t0) {
+  const int T = s->threads, accumulate = s->tool >= 0;
+  const uint8_t *asleep = s->sleep.n ? s->sleep.flag : NULL;
+  double *part = calloc((size_t)T * 8, sizeof *part); /* per thread, a cache line apart */
+  if (!part || dem_forces_prepare(s, a)) {
+    free(part);
+    return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory in the force loop");
+  }
+  int rc_surf = 0, rc_rebuild = 0, rc_join = 0, rc_check = 0;
+  double ds2 = 0; /* written at step k + 1 only after barriers that follow every read at k */
+#pragma omp parallel num_threads(T)
+  {
+    int t = 0, nt = 1;
+#ifdef _OPENMP
+    t = omp_get_thread_num();
+    nt = omp_get_num_threads();
+#endif
+    for (int64_t k = 0; k < nsub; k++) {
+#pragma omp single nowait
+      {
+        s->time = t0 + (double)(k + 1) * dt;
+        if (s->nsurf && dem_surfaces_update(s, s->time))
+          rc_surf = 1;
+        ds2 = surface_shift2(s);
+      }
+      part[8 * t] = dem_kick_drift_team(a->n, a->x, a->v, a->w, a->f, a->t, a->m, a->r,
+                                        0.5 * dt, dt, s->x_ref);
+#pragma omp barrier
+      if (rc_surf || rc_join) /* the same on every thread: all leave together */
+        break;
+      double dp2 = 0;
+      for (int q = 0; q < nt; q++)
+        dp2 = fmax(dp2, part[8 * q]);
+      if (rebuild_due(s, dp2, ds2)) {
+#pragma omp single
+        {
+          rc_rebuild = rebuild(s, a, a->x, s->time, 0);
+          if (!rc_rebuild)
+            rc_rebuild = dem_forces_prepare(s, a);
+        }
+        if (rc_rebuild)
+          break;
+      }
+      dem_forces_team(s, a, dt, accumulate);
+#pragma omp single nowait
+      {
+        rc_join = dem_forces_join(s, accumulate, dt);
+        if (!rc_join && s->sleep.n)
+          rc_join = dem_sleep_keep_walls(s);
+        s->steps++;
+      }
+      dem_kick_team(a->n, a->v, a->w, a->f, a->t, a->m, a->r, 0.5 * dt, asleep);
+      if ((k & 63) == 63 || k == nsub - 1) {
+#pragma omp barrier
+#pragma omp single
+        rc_check = rc_join ? 0 : nonfinite(e, s, a);
+        if (rc_check || rc_join)
+          break;
+      }
+    }
+  }
+  free(part);
+  if (rc_surf)
+    return wear_effect_error(e, WEAR_ERR_ARGUMENT, "surface positions failed");
+  if (rc_rebuild)
+    return wear_effect_error(e, rc_rebuild, "out of memory rebuilding the neighbour lists");
+  if (rc_join)
+    return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory in the force loop");
+  return rc_check;
 }
 
 static int dem_step(WearEffect *e, void *state, WearScene *scene, double *advance) {
@@ -546,9 +650,14 @@ static int dem_step(WearEffect *e, void *state, WearScene *scene, double *advanc
     dem_sleep_hold(s, &a);
   }
   const double t0 = s->time;
-  for (int64_t k = 0; k < nsub; k++) {
-    dem_kick(a.n, a.v, a.w, a.f, a.t, a.m, a.r, 0.5 * dt, s->threads);
-    dem_drift(a.n, a.x, a.v, dt, s->threads);
+  if (s->threads > 1) {
+    rc = substeps_team(e, s, &a, nsub, dt, t0);
+    if (rc)
+      return rc;
+  }
+  for (int64_t k = 0; k < nsub && s->threads == 1; k++) { /* serial: no OpenMP call */
+    dem_kick(a.n, a.v, a.w, a.f, a.t, a.m, a.r, 0.5 * dt);
+    dem_drift(a.n, a.x, a.v, dt);
     s->time = t0 + (double)(k + 1) * dt;
     if (s->nsurf && dem_surfaces_update(s, s->time))
       return wear_effect_error(e, WEAR_ERR_ARGUMENT, "surface positions failed");
@@ -566,7 +675,7 @@ static int dem_step(WearEffect *e, void *state, WearScene *scene, double *advanc
         return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory keeping the sleepers' "
                                  "wall contacts");
     }
-    dem_kick(a.n, a.v, a.w, a.f, a.t, a.m, a.r, 0.5 * dt, s->threads);
+    dem_kick(a.n, a.v, a.w, a.f, a.t, a.m, a.r, 0.5 * dt);
     s->steps++;
     if ((k & 63) == 63 || k == nsub - 1) {
       rc = nonfinite(e, s, &a);

@@ -201,9 +201,19 @@ int dem_mesh_hits(const DemSurface *surfs, const DemMeshCand *mc, int64_t i, con
                   double radius, DemMeshHit *hits, int cap);
 
 /* ---- integration (integrate.c) ------------------------------------------------------------ */
+/* Serial (threads = 1: no OpenMP call at all). */
 void dem_kick(int64_t n, double *v, double *w, const double *f, const double *t,
-              const double *m, const double *r, double half_dt, int threads);
-void dem_drift(int64_t n, double *x, const double *v, double dt, int threads);
+              const double *m, const double *r, double half_dt);
+void dem_drift(int64_t n, double *x, const double *v, double dt);
+/* Team loops (called by every thread of a parallel region; static schedule, no barrier):
+ * kick then drift, returning the largest squared displacement from x_ref of this thread's
+ * particles (the rebuild check); and the kick, giving sleepers (asleep[i], may be NULL) zero
+ * force and torque first, as dem_sleep_hold does. */
+double dem_kick_drift_team(int64_t n, double *x, double *v, double *w, const double *f,
+                           const double *t, const double *m, const double *r, double half_dt,
+                           double dt, const double *x_ref);
+void dem_kick_team(int64_t n, double *v, double *w, double *f, double *t, const double *m,
+                   const double *r, double half_dt, const uint8_t *asleep);
 
 /* small vector helpers */
 static inline double dem_dot(const double a[3], const double b[3]) {
@@ -294,6 +304,18 @@ typedef struct DemArrays {
  * the tool's accumulators (dt_acc seconds this evaluation stands for). */
 int dem_forces(DemState *s, const DemArrays *a, double dt_hist, int accumulate, double dt_acc);
 void dem_forces_free(DemState *s);
+/* The same in three parts for a parallel region that the caller holds (threads > 1; dem.c's
+ * sub-step loop): dem_forces_prepare (one thread, after a neighbour-list build and before
+ * the region) makes the cell order, the blocks and the walls pass's buffers;
+ * dem_forces_team (every thread of the team) runs the pair pass and the walls pass and ends
+ * with a barrier, after which every force and torque is complete; dem_forces_join (one
+ * thread, may overlap the team's next loops: it touches only the histories and the tool's
+ * accumulators) makes this step's wall histories the next step's and adds the tool's
+ * contacts to the accumulators.  Three synchronisation points per evaluation (two more
+ * when the caller's order is not local: the gather; docs/dem_performance.md). */
+int dem_forces_prepare(DemState *s, const DemArrays *a);
+void dem_forces_team(DemState *s, const DemArrays *a, double dt_hist, int accumulate);
+int dem_forces_join(DemState *s, int accumulate, double dt_acc);
 /* Surface node positions at time t. */
 int dem_surfaces_update(DemState *s, double t);
 /* sleep.c: set the sleep flags for the coming outer step of horizon seconds (zeroes the

@@ -184,6 +184,7 @@ typedef struct DemWallBuf {
   DemHistSet hist; /* this step's wall and surface histories, in particle order */
   DemToolHit *hits;
   int64_t nhits, cap_hits;
+  int err;         /* the range's error (out of memory), read by the join */
 } DemWallBuf;
 
 /* Particles in cell order and the pair list in that order. */
@@ -217,6 +218,7 @@ typedef struct DemFast {
   int64_t cap_ord;
   DemWallBuf *wb;        /* per thread (1 when serial): wall histories and tool hits */
   int nwb;
+  int used;              /* the buffers the last walls pass filled (the team's size) */
   double *wcost;         /* n + 1: running sum of each particle's wall work (threads > 1) */
   uint64_t wcost_version;
 } DemFast;
@@ -544,9 +546,10 @@ static void pairs_serial(DemState *s, const DemArrays *a, DemFast *F, double dt_
   }
 }
 
-/* threads > 1 (blocks_build): the gather (unless in place), the cross pairs, then the blocks,
- * in one parallel region; each block writes its particles' sums back to the caller's arrays. */
-static void pairs_threaded(DemState *s, const DemArrays *a, DemFast *F, double dt_hist) {
+/* threads > 1 (blocks_build), called by every thread of the team: the gather (unless in
+ * place), the cross pairs, then the blocks; each block writes its particles' sums back to the
+ * caller's arrays.  Ends with the barrier of the blocks loop: every pair sum is complete. */
+static void pairs_team(DemState *s, const DemArrays *a, DemFast *F, double dt_hist) {
   DemPairs *P = &s->pairs;
   const int64_t n = F->n, nc = F->ncross;
   const int nb = F->nblk;
@@ -555,8 +558,7 @@ static void pairs_threaded(DemState *s, const DemArrays *a, DemFast *F, double d
   const int32_t *perm = F->perm;
   const double g[3] = {s->g[0], s->g[1], s->g[2]};
   const int64_t ng = F->in_place ? 0 : n; /* in place: no gather, no scatter */
-#pragma omp parallel num_threads(s->threads)
-  {
+  if (ng) { /* the same for every thread: all or none meet the loop's barrier */
 #pragma omp for schedule(static)
     for (int64_t k = 0; k < ng; k++) {
       const int32_t i = perm[k];
@@ -566,71 +568,71 @@ static void pairs_threaded(DemState *s, const DemArrays *a, DemFast *F, double d
         F->w[3 * k + c] = a->w[3 * i + c];
       }
     }
+  }
 #pragma omp for schedule(static)
-    for (int64_t c = 0; c < nc; c++) {
-      const int64_t k = F->cross[c];
-      const int sl = asleep ? pair_sleep(asleep, F, F->pi[k], F->pj[k]) : 0;
-      double t2[6] = {0, 0, 0, 0, 0, 0};
-      F->pvalid[c] = sl != 2 && pair_force(s, F, P, k, dt_hist, pf + 9 * c, t2, t2 + 3);
-      if (F->pvalid[c]) {
-        memcpy(pf + 9 * c + 3, t2, sizeof t2);
-        if (sl) /* touched marks: atomic writes (dem_sleep_touch) */
-          dem_sleep_touch(s, a, perm[F->pi[k]], perm[F->pj[k]]);
+  for (int64_t c = 0; c < nc; c++) {
+    const int64_t k = F->cross[c];
+    const int sl = asleep ? pair_sleep(asleep, F, F->pi[k], F->pj[k]) : 0;
+    double t2[6] = {0, 0, 0, 0, 0, 0};
+    F->pvalid[c] = sl != 2 && pair_force(s, F, P, k, dt_hist, pf + 9 * c, t2, t2 + 3);
+    if (F->pvalid[c]) {
+      memcpy(pf + 9 * c + 3, t2, sizeof t2);
+      if (sl) /* touched marks: atomic writes (dem_sleep_touch) */
+        dem_sleep_touch(s, a, perm[F->pi[k]], perm[F->pj[k]]);
+    }
+  }
+#pragma omp for schedule(static, 1)
+  for (int b = 0; b < nb; b++) {
+    const int64_t p0 = F->bp[b], p1 = F->bp[b + 1];
+    for (int64_t i = p0; i < p1; i++) { /* gravity, then the cross pairs from below */
+      double *fi = F->f + 3 * i, *ti = F->t + 3 * i;
+      for (int c = 0; c < 3; c++) {
+        fi[c] = F->m[i] * g[c];
+        ti[c] = 0;
+      }
+      for (int32_t e = F->cs[i]; e < F->cs[i + 1]; e++) {
+        const int32_t c = F->ce[e];
+        const int64_t q = c > 0 ? c - 1 : -c - 1;
+        if (!F->pvalid[q])
+          continue;
+        add3(fi, pf + 9 * q, c > 0 ? 1.0 : -1.0);
+        add3(ti, pf + 9 * q + (c > 0 ? 3 : 6), 1.0);
       }
     }
-#pragma omp for schedule(static, 1)
-    for (int b = 0; b < nb; b++) {
-      const int64_t p0 = F->bp[b], p1 = F->bp[b + 1];
-      for (int64_t i = p0; i < p1; i++) { /* gravity, then the cross pairs from below */
-        double *fi = F->f + 3 * i, *ti = F->t + 3 * i;
-        for (int c = 0; c < 3; c++) {
-          fi[c] = F->m[i] * g[c];
-          ti[c] = 0;
+    for (int64_t k = F->bk[b]; k < F->bk[b + 1]; k++) { /* the block's pairs, in order */
+      const int32_t i = F->pi[k], j = F->pj[k];
+      const int32_t c = F->cross_of[k];
+      if (c >= 0) { /* evaluated above: its lower particle's share */
+        if (!F->pvalid[c])
+          continue;
+        const double *q = pf + 9 * (int64_t)c;
+        if (i < j) {
+          add3(F->f + 3 * i, q, 1.0);
+          add3(F->t + 3 * i, q + 3, 1.0);
+        } else {
+          add3(F->f + 3 * j, q, -1.0);
+          add3(F->t + 3 * j, q + 6, 1.0);
         }
-        for (int32_t e = F->cs[i]; e < F->cs[i + 1]; e++) {
-          const int32_t c = F->ce[e];
-          const int64_t q = c > 0 ? c - 1 : -c - 1;
-          if (!F->pvalid[q])
-            continue;
-          add3(fi, pf + 9 * q, c > 0 ? 1.0 : -1.0);
-          add3(ti, pf + 9 * q + (c > 0 ? 3 : 6), 1.0);
-        }
+        continue;
       }
-      for (int64_t k = F->bk[b]; k < F->bk[b + 1]; k++) { /* the block's pairs, in order */
-        const int32_t i = F->pi[k], j = F->pj[k];
-        const int32_t c = F->cross_of[k];
-        if (c >= 0) { /* evaluated above: its lower particle's share */
-          if (!F->pvalid[c])
-            continue;
-          const double *q = pf + 9 * (int64_t)c;
-          if (i < j) {
-            add3(F->f + 3 * i, q, 1.0);
-            add3(F->t + 3 * i, q + 3, 1.0);
-          } else {
-            add3(F->f + 3 * j, q, -1.0);
-            add3(F->t + 3 * j, q + 6, 1.0);
-          }
-          continue;
-        }
-        const int sl = asleep ? pair_sleep(asleep, F, i, j) : 0;
-        if (sl == 2) /* two sleepers: frozen, their contact kept as is */
-          continue;
-        double Fo[3], t2[6] = {0, 0, 0, 0, 0, 0};
-        if (!pair_force(s, F, P, k, dt_hist, Fo, t2, t2 + 3))
-          continue;
-        if (sl)
-          dem_sleep_touch(s, a, perm[i], perm[j]);
-        add3(F->f + 3 * i, Fo, 1.0);
-        add3(F->f + 3 * j, Fo, -1.0);
-        add3(F->t + 3 * i, t2, 1.0);
-        add3(F->t + 3 * j, t2 + 3, 1.0);
-      }
-      for (int64_t i = p0; i < p1 && ng; i++) { /* scatter: the block's sums are complete */
-        const int64_t o = 3 * (int64_t)perm[i];
-        for (int c = 0; c < 3; c++) {
-          a->f[o + c] = F->f[3 * i + c];
-          a->t[o + c] = F->t[3 * i + c];
-        }
+      const int sl = asleep ? pair_sleep(asleep, F, i, j) : 0;
+      if (sl == 2) /* two sleepers: frozen, their contact kept as is */
+        continue;
+      double Fo[3], t2[6] = {0, 0, 0, 0, 0, 0};
+      if (!pair_force(s, F, P, k, dt_hist, Fo, t2, t2 + 3))
+        continue;
+      if (sl)
+        dem_sleep_touch(s, a, perm[i], perm[j]);
+      add3(F->f + 3 * i, Fo, 1.0);
+      add3(F->f + 3 * j, Fo, -1.0);
+      add3(F->t + 3 * i, t2, 1.0);
+      add3(F->t + 3 * j, t2 + 3, 1.0);
+    }
+    for (int64_t i = p0; i < p1 && ng; i++) { /* scatter: the block's sums are complete */
+      const int64_t o = 3 * (int64_t)perm[i];
+      for (int c = 0; c < 3; c++) {
+        a->f[o + c] = F->f[3 * i + c];
+        a->t[o + c] = F->t[3 * i + c];
       }
     }
   }
@@ -767,66 +769,9 @@ static int64_t range_start(const DemFast *F, int64_t n, int t, int nt) {
   return lo;
 }
 
-/* The walls pass: plane walls and surfaces per particle, serially (threads = 1) or by
- * threads over contiguous ranges, each with its own buffer; the buffers joined in thread
- * order give the histories in the serial push order, and the tool's contacts replayed in
- * that order give the accumulators the serial sums, so the result is the serial one bit for
- * bit for every thread count.  Returns the tool's contact count and force of this step. */
-static int walls_pass(DemState *s, const DemArrays *a, double dt_hist, int accumulate,
-                      double dt_acc) {
-  DemFast *F = s->fast;
-  const int T = s->threads > 1 ? s->threads : 1;
-  const int64_t n = a->n;
-  if (wall_bufs(F, T))
-    return WEAR_ERR_MEMORY;
-  int used = 1, err = 0;
-  if (T == 1) { /* straight into this step's histories */
-    DemHistSet keep = F->wb[0].hist;
-    F->wb[0].hist = s->hist_wn;
-    F->wb[0].hist.n = 0;
-    F->wb[0].nhits = 0;
-    err = walls_range(s, a, 0, n, dt_hist, accumulate, &F->wb[0]);
-    s->hist_wn = F->wb[0].hist;
-    F->wb[0].hist = keep;
-    if (err)
-      return WEAR_ERR_MEMORY;
-  } else {
-    if (wall_cost(s, a, F))
-      return WEAR_ERR_MEMORY;
-#pragma omp parallel num_threads(T) reduction(| : err)
-    {
-      int t = 0, nt = 1;
-#ifdef _OPENMP
-      t = omp_get_thread_num();
-      nt = omp_get_num_threads();
-#endif
-#pragma omp single
-      used = nt;
-      DemWallBuf *B = &F->wb[t];
-      B->hist.n = 0;
-      B->nhits = 0;
-      err |= walls_range(s, a, range_start(F, n, t, nt), range_start(F, n, t + 1, nt), dt_hist,
-                         accumulate, B);
-    }
-    if (err)
-      return WEAR_ERR_MEMORY;
-    int64_t total = 0;
-    for (int t = 0; t < used; t++)
-      total += F->wb[t].hist.n;
-    if (dem_hist_reserve(&s->hist_wn, total))
-      return WEAR_ERR_MEMORY;
-    s->hist_wn.n = 0;
-    for (int t = 0; t < used; t++) {
-      const DemHistSet *H = &F->wb[t].hist;
-      if (H->n == 0) /* its buffer may be NULL: memcpy wants non-null pointers */
-        continue;
-      memcpy(s->hist_wn.h + s->hist_wn.n, H->h, (size_t)H->n * sizeof(DemHist));
-      s->hist_wn.n += H->n;
-    }
-  }
-  if (!accumulate)
-    return WEAR_OK;
-  /* the tool's contacts in particle order: the accumulators' sums of a serial loop */
+/* The tool's contacts of the last walls pass in particle order (the buffers of the `used`
+ * ranges in thread order): the accumulators' sums of a serial loop. */
+static void tool_accumulate(DemState *s, const DemFast *F, int used, double dt_acc) {
   int64_t tool_contacts = 0;
   double tool_force[3] = {0, 0, 0};
   for (int t = 0; t < used; t++)
@@ -851,66 +796,158 @@ static int walls_pass(DemState *s, const DemArrays *a, double dt_hist, int accum
   s->acc.contacts += (double)tool_contacts;
   s->acc.ncontacts_now = tool_contacts;
   memcpy(s->acc.tool_force_now, tool_force, sizeof tool_force);
-  return WEAR_OK;
 }
 
-int dem_forces(DemState *s, const DemArrays *a, double dt_hist, int accumulate, double dt_acc) {
-  const int64_t n = a->n;
-  if (!s->fast || s->fast->version != s->pairs.version || s->fast->n != n) {
-    if (fast_build(s, a))
-      return WEAR_ERR_MEMORY;
-  }
-  DemFast *F = s->fast;
-  if (F->built_threads != s->threads && fast_build(s, a)) /* the thread count changed */
-    return WEAR_ERR_MEMORY;
-  /* gather (internal order), gravity */
-  F->r = F->br;
-  F->m = F->bm;
-  F->mat = F->bmat;
-  const int in_place = F->in_place;
-  F->x = in_place ? a->x : F->bx;
-  F->v = in_place ? a->v : F->bv;
-  F->w = in_place ? a->w : F->bw;
-  F->f = in_place ? a->f : F->bf;
-  F->t = in_place ? a->t : F->bt;
-  if (s->threads > 1 && F->blocks) { /* gather, gravity and scatter inside the pair pass */
-    pairs_threaded(s, a, F, dt_hist);
-  } else {
-    if (in_place) {
-      for (int64_t i = 0; i < n; i++)
-        for (int c = 0; c < 3; c++) {
-          a->f[3 * i + c] = a->m[i] * s->g[c];
-          a->t[3 * i + c] = 0;
-        }
-    } else {
-      for (int64_t k = 0; k < n; k++) {
-        const int32_t i = F->perm[k];
-        for (int c = 0; c < 3; c++) {
-          F->x[3 * k + c] = a->x[3 * i + c];
-          F->v[3 * k + c] = a->v[3 * i + c];
-          F->w[3 * k + c] = a->w[3 * i + c];
-          F->f[3 * k + c] = F->m[k] * s->g[c];
-          F->t[3 * k + c] = 0;
-        }
-      }
-    }
-    pairs_serial(s, a, F, dt_hist);
-    for (int64_t k = 0; k < n && !in_place; k++) { /* scatter */
-      const int32_t i = F->perm[k];
-      for (int c = 0; c < 3; c++) {
-        a->f[3 * i + c] = F->f[3 * k + c];
-        a->t[3 * i + c] = F->t[3 * k + c];
-      }
-    }
-  }
-  /* walls and surfaces */
-  s->hist_wn.n = 0;
-  if (walls_pass(s, a, dt_hist, accumulate, dt_acc))
-    return WEAR_ERR_MEMORY;
-  /* this step's wall contacts become the history of the next */
+/* This step's wall contacts (hist_wn) become the history of the next, sorted. */
+static void walls_swap(DemState *s) {
   DemHistSet tmp = s->hist_w;
   s->hist_w = s->hist_wn;
   s->hist_wn = tmp;
   hist_sort(&s->hist_w);
+}
+
+/* The walls pass with one thread: straight into this step's histories. */
+static int walls_serial(DemState *s, const DemArrays *a, double dt_hist, int accumulate) {
+  DemFast *F = s->fast;
+  DemHistSet keep = F->wb[0].hist;
+  F->wb[0].hist = s->hist_wn;
+  F->wb[0].hist.n = 0;
+  F->wb[0].nhits = 0;
+  int err = walls_range(s, a, 0, a->n, dt_hist, accumulate, &F->wb[0]);
+  s->hist_wn = F->wb[0].hist;
+  F->wb[0].hist = keep;
+  F->used = 1;
+  return err;
+}
+
+/* The walls pass by the threads of a team over contiguous ranges (range_start), each with
+ * its own buffer; the buffers joined in thread order give the histories in the serial push
+ * order, and the tool's contacts replayed in that order give the accumulators the serial
+ * sums (dem_forces_join), so the result is the serial one bit for bit for every thread
+ * count.  No barrier of its own. */
+static void walls_team(DemState *s, const DemArrays *a, double dt_hist, int accumulate) {
+  DemFast *F = s->fast;
+  int t = 0, nt = 1;
+#ifdef _OPENMP
+  t = omp_get_thread_num();
+  nt = omp_get_num_threads();
+#endif
+  if (t == 0)
+    F->used = nt;
+  DemWallBuf *B = &F->wb[t];
+  B->hist.n = 0;
+  B->nhits = 0;
+  B->err = walls_range(s, a, range_start(F, a->n, t, nt), range_start(F, a->n, t + 1, nt),
+                       dt_hist, accumulate, B);
+}
+
+/* Gravity, the pairs in pair order and the scatter, by one thread (through the buffers
+ * unless in place). */
+static void pairs_whole(DemState *s, const DemArrays *a, DemFast *F, double dt_hist) {
+  const int64_t n = a->n;
+  if (F->in_place) {
+    for (int64_t i = 0; i < n; i++)
+      for (int c = 0; c < 3; c++) {
+        a->f[3 * i + c] = a->m[i] * s->g[c];
+        a->t[3 * i + c] = 0;
+      }
+  } else {
+    for (int64_t k = 0; k < n; k++) {
+      const int32_t i = F->perm[k];
+      for (int c = 0; c < 3; c++) {
+        F->x[3 * k + c] = a->x[3 * i + c];
+        F->v[3 * k + c] = a->v[3 * i + c];
+        F->w[3 * k + c] = a->w[3 * i + c];
+        F->f[3 * k + c] = F->m[k] * s->g[c];
+        F->t[3 * k + c] = 0;
+      }
+    }
+  }
+  pairs_serial(s, a, F, dt_hist);
+  for (int64_t k = 0; k < n && !F->in_place; k++) { /* scatter */
+    const int32_t i = F->perm[k];
+    for (int c = 0; c < 3; c++) {
+      a->f[3 * i + c] = F->f[3 * k + c];
+      a->t[3 * i + c] = F->t[3 * k + c];
+    }
+  }
+}
+
+int dem_forces_prepare(DemState *s, const DemArrays *a) {
+  const int64_t n = a->n;
+  if (!s->fast || s->fast->version != s->pairs.version || s->fast->n != n ||
+      s->fast->built_threads != s->threads) { /* a new pair list, or the thread count changed */
+    if (fast_build(s, a))
+      return WEAR_ERR_MEMORY;
+  }
+  DemFast *F = s->fast;
+  /* the arrays the pair pass works on (the caller's may move between outer steps) */
+  F->r = F->br;
+  F->m = F->bm;
+  F->mat = F->bmat;
+  F->x = F->in_place ? a->x : F->bx;
+  F->v = F->in_place ? a->v : F->bv;
+  F->w = F->in_place ? a->w : F->bw;
+  F->f = F->in_place ? a->f : F->bf;
+  F->t = F->in_place ? a->t : F->bt;
+  if (wall_bufs(F, s->threads > 1 ? s->threads : 1))
+    return WEAR_ERR_MEMORY;
+  if (s->threads > 1 && wall_cost(s, a, F))
+    return WEAR_ERR_MEMORY;
+  return WEAR_OK;
+}
+
+void dem_forces_team(DemState *s, const DemArrays *a, double dt_hist, int accumulate) {
+  DemFast *F = s->fast;
+  if (F->blocks) {
+    pairs_team(s, a, F, dt_hist);
+  } else { /* not in block form (no cells): the serial pair pass */
+#pragma omp single
+    pairs_whole(s, a, F, dt_hist);
+  }
+  walls_team(s, a, dt_hist, accumulate);
+#pragma omp barrier
+}
+
+int dem_forces_join(DemState *s, int accumulate, double dt_acc) {
+  DemFast *F = s->fast;
+  int64_t total = 0;
+  for (int t = 0; t < F->used; t++) {
+    if (F->wb[t].err)
+      return WEAR_ERR_MEMORY;
+    total += F->wb[t].hist.n;
+  }
+  if (dem_hist_reserve(&s->hist_wn, total))
+    return WEAR_ERR_MEMORY;
+  s->hist_wn.n = 0;
+  for (int t = 0; t < F->used; t++) {
+    const DemHistSet *H = &F->wb[t].hist;
+    if (H->n == 0) /* its buffer may be NULL: memcpy wants non-null pointers */
+      continue;
+    memcpy(s->hist_wn.h + s->hist_wn.n, H->h, (size_t)H->n * sizeof(DemHist));
+    s->hist_wn.n += H->n;
+  }
+  if (accumulate)
+    tool_accumulate(s, F, F->used, dt_acc);
+  walls_swap(s);
+  return WEAR_OK;
+}
+
+int dem_forces(DemState *s, const DemArrays *a, double dt_hist, int accumulate, double dt_acc) {
+  if (dem_forces_prepare(s, a))
+    return WEAR_ERR_MEMORY;
+  DemFast *F = s->fast;
+  if (s->threads > 1) {
+#pragma omp parallel num_threads(s->threads)
+    dem_forces_team(s, a, dt_hist, accumulate);
+    return dem_forces_join(s, accumulate, dt_acc);
+  }
+  pairs_whole(s, a, F, dt_hist);
+  s->hist_wn.n = 0;
+  if (walls_serial(s, a, dt_hist, accumulate))
+    return WEAR_ERR_MEMORY;
+  if (accumulate)
+    tool_accumulate(s, F, 1, dt_acc);
+  walls_swap(s);
   return WEAR_OK;
 }
