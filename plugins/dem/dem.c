@@ -106,6 +106,7 @@ static void state_free(void *p) {
   for (int k = 0; k < s->nsurf; k++) {
     free(s->surfs[k].x);
     free(s->surfs[k].x_ref);
+    free(s->surfs[k].x_next);
   }
   free(s->surfs);
   dem_forces_free(s);
@@ -286,8 +287,9 @@ static int dem_setup(WearEffect *e, void *state, WearScene *scene) {
     S->tris = wear_surface_tris(S->s);
     S->x = malloc((size_t)(S->nnodes ? S->nnodes : 1) * 3 * sizeof *S->x);
     S->x_ref = malloc((size_t)(S->nnodes ? S->nnodes : 1) * 3 * sizeof *S->x_ref);
+    S->x_next = malloc((size_t)(S->nnodes ? S->nnodes : 1) * 3 * sizeof *S->x_next);
     s->nsurf = k + 1;
-    if (!S->x || !S->x_ref)
+    if (!S->x || !S->x_ref || !S->x_next)
       return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory for surface '%s'",
                                wear_surface_name(S->s));
     if (S->ntris > INT32_MAX)
@@ -477,26 +479,53 @@ static int history_error(WearEffect *e, int rc, const char *what) {
                            name, what);
 }
 
+/* Shift of the surfaces' next positions (x_next) since the last rebuild, as surface_shift2. */
+static double surface_shift2_next(const DemState *s) {
+  double ds = 0;
+  for (int k = 0; k < s->nsurf; k++) {
+    const DemSurface *S = &s->surfs[k];
+    for (int64_t v = 0; v < S->nnodes; v++) {
+      double d[3] = {S->x_next[3 * v] - S->x_ref[3 * v], S->x_next[3 * v + 1] - S->x_ref[3 * v + 1],
+                     S->x_next[3 * v + 2] - S->x_ref[3 * v + 2]};
+      ds = fmax(ds, dem_dot(d, d));
+    }
+  }
+  return ds;
+}
+
+/* The clock and the surfaces to the next sub-step: x_next becomes x. */
+static void advance_to(DemState *s, double t) {
+  s->time = t;
+  for (int k = 0; k < s->nsurf; k++) {
+    double *x = s->surfs[k].x;
+    s->surfs[k].x = s->surfs[k].x_next;
+    s->surfs[k].x_next = x;
+  }
+}
+
 /* The sub-steps of an outer step with threads > 1, all in one parallel region, so that the
  * threads are woken once per outer step instead of once per phase (a thread that waits
  * without spinning, OMP_WAIT_POLICY=passive, sleeps at every join; docs/dem_performance.md).
- * The serial loop's phases in the same order, with these synchronisation points per sub-step:
- *   1. one thread moves the surfaces to the new time (and measures their shift since the last
- *      rebuild) while all kick and drift their static share of the particles, each keeping
- *      its largest displacement: barrier 1 (the rebuild check needs all of them);
- *   2. every thread takes the max over the threads' shares (the same answer on every thread);
- *      on a rebuild, one thread rebuilds while the others wait (rare: every ~100 steps);
- *   3. the force evaluation, dem_forces_team: the gather when the caller's order is not local
- *      (a barrier), the cross pairs (barrier 2), the blocks (barrier 3), the walls pass
- *      (barrier 4: every force complete);
- *   4. one thread joins the wall histories and adds to the tool's accumulators while all kick
- *      their share (the same static share as in 1, so the next sub-step's kick and drift need
- *      no barrier before them: a particle stays on its thread); every 64 sub-steps and at the
- *      last, a barrier and the non-finite check by one thread (two more).
- * Four per sub-step then, against fifteen with one parallel region per phase (six regions, a
- * wake-up and a join each, and three barriers inside them).  Every number goes through the
- * serial loop's expressions in the serial order, so the result is bit-identical to threads =
- * 1.  Errors are noted by the thread that meets them and acted on by all after a barrier. */
+ * The serial loop's phases in the same order; each thread owns a range of particles
+ * (dem_forces_range: in place, its block of the pair pass) for its walls pass, its kicks, its
+ * drift and its share of the rebuild check, so that these need no barrier between them.  Per
+ * sub-step:
+ *   1. one thread computes the surfaces at the new time into x_next (and their shift since
+ *      the last rebuild) while every thread kicks and drifts its range, keeping its largest
+ *      displacement; barrier 1 (the rebuild check needs every particle);
+ *   2. every thread takes the max over the threads (the same answer on each); one thread sets
+ *      the clock, swaps x_next in (nobody reads the surfaces until barrier 2) and joins the
+ *      last evaluation's wall histories and tool contacts; on a rebuild it rebuilds while the
+ *      others wait (every ~100 sub-steps);
+ *   3. dem_forces_team: the cross pairs (barrier 2), then each thread its block and the walls
+ *      of its range (plus a barrier for the gather when the caller's order is not local, and
+ *      one after the blocks when they are not the ranges);
+ *   4. every thread kicks its range.  Every 64 sub-steps and at the last: a barrier, the join
+ *      and the non-finite check by one thread (two more).
+ * Two per sub-step then, against sixteen with one parallel region per phase (measured:
+ * bench/dem_threads.sh with COUNT_SYNC=1).  Every number goes through the serial loop's
+ * expressions in the serial order, so the result is bit-identical to threads = 1.  An error
+ * is noted by the thread that meets it and acted on by all after the next barrier. */
 static int substeps_team(WearEffect *e, DemState *s, DemArrays *a, int64_t nsub, double dt,
                          double t0) {
   const int T = s->threads, accumulate = s->tool >= 0;
@@ -507,24 +536,29 @@ static int substeps_team(WearEffect *e, DemState *s, DemArrays *a, int64_t nsub,
     return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory in the force loop");
   }
   int rc_surf = 0, rc_rebuild = 0, rc_join = 0, rc_check = 0;
-  double ds2 = 0; /* written at step k + 1 only after barriers that follow every read at k */
+  /* written by step k + 1's first single only after barrier 2 of step k, which follows every
+   * read of step k's values */
+  double ds2 = 0, t_next = t0;
 #pragma omp parallel num_threads(T)
   {
-    int t = 0, nt = 1;
+    int t = 0, nt = 1, pending = 0; /* pending: the last evaluation is not joined yet */
 #ifdef _OPENMP
     t = omp_get_thread_num();
     nt = omp_get_num_threads();
 #endif
     for (int64_t k = 0; k < nsub; k++) {
+      int64_t i0, i1;
+      dem_forces_range(s, t, nt, a->n, &i0, &i1);
 #pragma omp single nowait
       {
-        s->time = t0 + (double)(k + 1) * dt;
-        if (s->nsurf && dem_surfaces_update(s, s->time))
-          rc_surf = 1;
-        ds2 = surface_shift2(s);
+        t_next = t0 + (double)(k + 1) * dt;
+        for (int q = 0; q < s->nsurf; q++)
+          if (wear_surface_positions(s->surfs[q].s, t_next, s->surfs[q].x_next) != WEAR_OK)
+            rc_surf = 1;
+        ds2 = surface_shift2_next(s);
       }
-      part[8 * t] = dem_kick_drift_team(a->n, a->x, a->v, a->w, a->f, a->t, a->m, a->r,
-                                        0.5 * dt, dt, s->x_ref);
+      part[8 * t] = dem_kick_drift_range(i0, i1, a->x, a->v, a->w, a->f, a->t, a->m, a->r,
+                                         0.5 * dt, dt, s->x_ref);
 #pragma omp barrier
       if (rc_surf || rc_join) /* the same on every thread: all leave together */
         break;
@@ -534,26 +568,45 @@ static int substeps_team(WearEffect *e, DemState *s, DemArrays *a, int64_t nsub,
       if (rebuild_due(s, dp2, ds2)) {
 #pragma omp single
         {
-          rc_rebuild = rebuild(s, a, a->x, s->time, 0);
-          if (!rc_rebuild)
+          advance_to(s, t_next);
+          if (pending)
+            rc_join = dem_forces_join(s, accumulate, dt);
+          if (!rc_join && pending && s->sleep.n)
+            rc_join = dem_sleep_keep_walls(s);
+          if (!rc_join)
+            rc_rebuild = rebuild(s, a, a->x, s->time, 0);
+          if (!rc_join && !rc_rebuild)
             rc_rebuild = dem_forces_prepare(s, a);
+          s->steps++; /* counted as the serial loop does, before this step's check */
         }
-        if (rc_rebuild)
+        if (rc_rebuild || rc_join)
           break;
+      } else {
+#pragma omp single nowait
+        {
+          advance_to(s, t_next);
+          if (pending)
+            rc_join = dem_forces_join(s, accumulate, dt);
+          if (!rc_join && pending && s->sleep.n)
+            rc_join = dem_sleep_keep_walls(s);
+          s->steps++;
+        }
       }
       dem_forces_team(s, a, dt, accumulate);
-#pragma omp single nowait
-      {
-        rc_join = dem_forces_join(s, accumulate, dt);
-        if (!rc_join && s->sleep.n)
-          rc_join = dem_sleep_keep_walls(s);
-        s->steps++;
-      }
-      dem_kick_team(a->n, a->v, a->w, a->f, a->t, a->m, a->r, 0.5 * dt, asleep);
+      dem_forces_range(s, t, nt, a->n, &i0, &i1); /* a rebuild may have moved it */
+      dem_kick_range(i0, i1, a->v, a->w, a->f, a->t, a->m, a->r, 0.5 * dt, asleep);
+      pending = 1;
       if ((k & 63) == 63 || k == nsub - 1) {
 #pragma omp barrier
 #pragma omp single
-        rc_check = rc_join ? 0 : nonfinite(e, s, a);
+        {
+          rc_join = dem_forces_join(s, accumulate, dt);
+          if (!rc_join && s->sleep.n)
+            rc_join = dem_sleep_keep_walls(s);
+          if (!rc_join)
+            rc_check = nonfinite(e, s, a);
+        }
+        pending = 0;
         if (rc_check || rc_join)
           break;
       }

@@ -170,6 +170,7 @@ typedef struct DemSurface {
   const int64_t *tris;
   double *x;      /* current node positions, nnodes x 3 */
   double *x_ref;  /* node positions at the last neighbour rebuild */
+  double *x_next; /* threads > 1: the next sub-step's positions, made while x is in use */
   double v[3], w[3], origin[3]; /* rigid motion */
   int accum;      /* 1: per-triangle accumulators and the draft force for this one */
 } DemSurface;
@@ -205,15 +206,15 @@ int dem_mesh_hits(const DemSurface *surfs, const DemMeshCand *mc, int64_t i, con
 void dem_kick(int64_t n, double *v, double *w, const double *f, const double *t,
               const double *m, const double *r, double half_dt);
 void dem_drift(int64_t n, double *x, const double *v, double dt);
-/* Team loops (called by every thread of a parallel region; static schedule, no barrier):
- * kick then drift, returning the largest squared displacement from x_ref of this thread's
- * particles (the rebuild check); and the kick, giving sleepers (asleep[i], may be NULL) zero
- * force and torque first, as dem_sleep_hold does. */
-double dem_kick_drift_team(int64_t n, double *x, double *v, double *w, const double *f,
-                           const double *t, const double *m, const double *r, double half_dt,
-                           double dt, const double *x_ref);
-void dem_kick_team(int64_t n, double *v, double *w, double *f, double *t, const double *m,
-                   const double *r, double half_dt, const uint8_t *asleep);
+/* The same on the particles [i0, i1) (a thread's range in dem.c's parallel sub-step loop):
+ * kick then drift, returning the largest squared displacement from x_ref (the rebuild
+ * check); and the kick, giving sleepers (asleep[i], may be NULL) zero force and torque first,
+ * as dem_sleep_hold does. */
+double dem_kick_drift_range(int64_t i0, int64_t i1, double *x, double *v, double *w,
+                            const double *f, const double *t, const double *m, const double *r,
+                            double half_dt, double dt, const double *x_ref);
+void dem_kick_range(int64_t i0, int64_t i1, double *v, double *w, double *f, double *t,
+                    const double *m, const double *r, double half_dt, const uint8_t *asleep);
 
 /* small vector helpers */
 static inline double dem_dot(const double a[3], const double b[3]) {
@@ -304,16 +305,19 @@ typedef struct DemArrays {
  * the tool's accumulators (dt_acc seconds this evaluation stands for). */
 int dem_forces(DemState *s, const DemArrays *a, double dt_hist, int accumulate, double dt_acc);
 void dem_forces_free(DemState *s);
-/* The same in three parts for a parallel region that the caller holds (threads > 1; dem.c's
- * sub-step loop): dem_forces_prepare (one thread, after a neighbour-list build and before
- * the region) makes the cell order, the blocks and the walls pass's buffers;
- * dem_forces_team (every thread of the team) runs the pair pass and the walls pass and ends
- * with a barrier, after which every force and torque is complete; dem_forces_join (one
- * thread, may overlap the team's next loops: it touches only the histories and the tool's
- * accumulators) makes this step's wall histories the next step's and adds the tool's
- * contacts to the accumulators.  Three synchronisation points per evaluation (two more
- * when the caller's order is not local: the gather; docs/dem_performance.md). */
+/* The same in parts for a parallel region that the caller holds (threads > 1; dem.c's
+ * sub-step loop; docs/dem_performance.md, "Threads"):
+ *   dem_forces_prepare (one thread; before the region and after a neighbour-list build): the
+ *     cell order, the blocks, the walls pass's buffers and ranges;
+ *   dem_forces_range: thread t's particles [i0, i1) of a team of nt (valid until the next
+ *     prepare): its share of the walls pass, and the range the caller kicks and drifts;
+ *   dem_forces_team (every thread of the team): the pair pass and the walls pass; on return
+ *     the forces and torques of the thread's own range are complete (no barrier at the end);
+ *   dem_forces_join (one thread, after a barrier that follows every thread's dem_forces_team
+ *     and before the next evaluation): this evaluation's wall histories become the next
+ *     one's, the tool's contacts go into the accumulators. */
 int dem_forces_prepare(DemState *s, const DemArrays *a);
+void dem_forces_range(const DemState *s, int t, int nt, int64_t n, int64_t *i0, int64_t *i1);
 void dem_forces_team(DemState *s, const DemArrays *a, double dt_hist, int accumulate);
 int dem_forces_join(DemState *s, int accumulate, double dt_acc);
 /* Surface node positions at time t. */

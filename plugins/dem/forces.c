@@ -292,10 +292,29 @@ static int blocks_build(DemState *s, DemFast *F) {
   F->nblk = nb;
   F->bp[0] = 0;
   F->bk[0] = 0;
-  for (int b = 1; b < nb; b++) { /* boundaries at the lower particle of pair b np / nb */
-    int64_t kt = np * b / nb;
-    int64_t pb = np > 0 ? (F->pi[kt] < F->pj[kt] ? F->pi[kt] : F->pj[kt]) : n * b / nb;
-    F->bp[b] = pb < F->bp[b - 1] ? F->bp[b - 1] : pb;
+  if (F->in_place && F->wcost) {
+    /* In place the blocks are also the threads' ranges of the walls pass and the kicks
+     * (dem_forces_range): cut at equal work, in units of a pair-list entry (distance test and,
+     * for the half that touch, the contact): a plane test or a kick and drift a quarter, a
+     * surface candidate (closest point on a triangle, four plane tests by wall_cost) one. */
+    const double total = (double)np + 0.25 * (F->wcost[n] + (double)n);
+    int64_t k = 0;
+    int b = 1;
+    for (int64_t i = 0; i < n && b < nb; i++) {
+      while (k < np && (F->pi[k] < F->pj[k] ? F->pi[k] : F->pj[k]) < i)
+        k++; /* k: the pairs whose lower particle is before i */
+      const double before = (double)k + 0.25 * (F->wcost[i] + (double)i);
+      while (b < nb && before >= total * b / nb)
+        F->bp[b++] = i;
+    }
+    while (b < nb)
+      F->bp[b++] = n;
+  } else {
+    for (int b = 1; b < nb; b++) { /* boundaries at the lower particle of pair b np / nb */
+      int64_t kt = np * b / nb;
+      int64_t pb = np > 0 ? (F->pi[kt] < F->pj[kt] ? F->pi[kt] : F->pj[kt]) : n * b / nb;
+      F->bp[b] = pb < F->bp[b - 1] ? F->bp[b - 1] : pb;
+    }
   }
   F->bp[nb] = n;
   for (int b = 1; b < nb; b++) { /* bk[b]: the first pair whose lower particle is >= bp[b] */
@@ -390,6 +409,8 @@ static int pairs_by_lower(DemFast *F, DemPairs *P, int64_t n) {
   return WEAR_OK;
 }
 
+static int wall_cost(DemState *s, const DemArrays *a, DemFast *F);
+
 /* After a neighbour-list build: the cell order, the constant per-particle data in it, the
  * pair list in internal indices and (threads > 1) each particle's pair entries. */
 static int fast_build(DemState *s, const DemArrays *a) {
@@ -456,7 +477,7 @@ static int fast_build(DemState *s, const DemArrays *a) {
     F->pj[k] = F->inv[P->j[k]];
   }
   F->blocks = 0;
-  if (s->threads > 1 && blocks_build(s, F))
+  if (s->threads > 1 && (wall_cost(s, a, F) || blocks_build(s, F)))
     return WEAR_ERR_MEMORY;
   F->version = P->version;
   F->built_threads = s->threads;
@@ -546,18 +567,81 @@ static void pairs_serial(DemState *s, const DemArrays *a, DemFast *F, double dt_
   }
 }
 
-/* threads > 1 (blocks_build), called by every thread of the team: the gather (unless in
- * place), the cross pairs, then the blocks; each block writes its particles' sums back to the
- * caller's arrays.  Ends with the barrier of the blocks loop: every pair sum is complete. */
-static void pairs_team(DemState *s, const DemArrays *a, DemFast *F, double dt_hist) {
+/* Block b of the pair pass (threads > 1): its particles from gravity and their incoming
+ * cross pairs, then its pairs in pair order; the sums scattered back unless in place. */
+static void block_pairs(DemState *s, const DemArrays *a, DemFast *F, int b, double dt_hist) {
   DemPairs *P = &s->pairs;
-  const int64_t n = F->n, nc = F->ncross;
-  const int nb = F->nblk;
-  double *pf = F->pf;
+  const double *pf = F->pf;
   const uint8_t *asleep = s->sleep.n ? s->sleep.flag : NULL;
   const int32_t *perm = F->perm;
   const double g[3] = {s->g[0], s->g[1], s->g[2]};
-  const int64_t ng = F->in_place ? 0 : n; /* in place: no gather, no scatter */
+  const int64_t ng = F->in_place ? 0 : F->n;
+  const int64_t p0 = F->bp[b], p1 = F->bp[b + 1];
+  for (int64_t i = p0; i < p1; i++) { /* gravity, then the cross pairs from below */
+    double *fi = F->f + 3 * i, *ti = F->t + 3 * i;
+    for (int c = 0; c < 3; c++) {
+      fi[c] = F->m[i] * g[c];
+      ti[c] = 0;
+    }
+    for (int32_t e = F->cs[i]; e < F->cs[i + 1]; e++) {
+      const int32_t c = F->ce[e];
+      const int64_t q = c > 0 ? c - 1 : -c - 1;
+      if (!F->pvalid[q])
+        continue;
+      add3(fi, pf + 9 * q, c > 0 ? 1.0 : -1.0);
+      add3(ti, pf + 9 * q + (c > 0 ? 3 : 6), 1.0);
+    }
+  }
+  for (int64_t k = F->bk[b]; k < F->bk[b + 1]; k++) { /* the block's pairs, in order */
+    const int32_t i = F->pi[k], j = F->pj[k];
+    const int32_t c = F->cross_of[k];
+    if (c >= 0) { /* evaluated above: its lower particle's share */
+      if (!F->pvalid[c])
+        continue;
+      const double *q = pf + 9 * (int64_t)c;
+      if (i < j) {
+        add3(F->f + 3 * i, q, 1.0);
+        add3(F->t + 3 * i, q + 3, 1.0);
+      } else {
+        add3(F->f + 3 * j, q, -1.0);
+        add3(F->t + 3 * j, q + 6, 1.0);
+      }
+      continue;
+    }
+    const int sl = asleep ? pair_sleep(asleep, F, i, j) : 0;
+    if (sl == 2) /* two sleepers: frozen, their contact kept as is */
+      continue;
+    double Fo[3], t2[6] = {0, 0, 0, 0, 0, 0};
+    if (!pair_force(s, F, P, k, dt_hist, Fo, t2, t2 + 3))
+      continue;
+    if (sl)
+      dem_sleep_touch(s, a, perm[i], perm[j]);
+    add3(F->f + 3 * i, Fo, 1.0);
+    add3(F->f + 3 * j, Fo, -1.0);
+    add3(F->t + 3 * i, t2, 1.0);
+    add3(F->t + 3 * j, t2 + 3, 1.0);
+  }
+  for (int64_t i = p0; i < p1 && ng; i++) { /* scatter: the block's sums are complete */
+    const int64_t o = 3 * (int64_t)perm[i];
+    for (int c = 0; c < 3; c++) {
+      a->f[o + c] = F->f[3 * i + c];
+      a->t[o + c] = F->t[3 * i + c];
+    }
+  }
+}
+
+/* threads > 1 (blocks_build), called by every thread t of the team: the gather (unless in
+ * place: a barrier), the cross pairs (a barrier), then the blocks.  Aligned (in place, one
+ * block per thread): thread t runs block t and returns without a barrier, its particles' pair
+ * sums complete; else the blocks are shared out and the loop ends with a barrier. */
+static void pairs_team(DemState *s, const DemArrays *a, DemFast *F, double dt_hist, int aligned,
+                       int t) {
+  DemPairs *P = &s->pairs;
+  const int64_t nc = F->ncross;
+  double *pf = F->pf;
+  const uint8_t *asleep = s->sleep.n ? s->sleep.flag : NULL;
+  const int32_t *perm = F->perm;
+  const int64_t ng = F->in_place ? 0 : F->n; /* in place: no gather, no scatter */
   if (ng) { /* the same for every thread: all or none meet the loop's barrier */
 #pragma omp for schedule(static)
     for (int64_t k = 0; k < ng; k++) {
@@ -581,61 +665,13 @@ static void pairs_team(DemState *s, const DemArrays *a, DemFast *F, double dt_hi
         dem_sleep_touch(s, a, perm[F->pi[k]], perm[F->pj[k]]);
     }
   }
-#pragma omp for schedule(static, 1)
-  for (int b = 0; b < nb; b++) {
-    const int64_t p0 = F->bp[b], p1 = F->bp[b + 1];
-    for (int64_t i = p0; i < p1; i++) { /* gravity, then the cross pairs from below */
-      double *fi = F->f + 3 * i, *ti = F->t + 3 * i;
-      for (int c = 0; c < 3; c++) {
-        fi[c] = F->m[i] * g[c];
-        ti[c] = 0;
-      }
-      for (int32_t e = F->cs[i]; e < F->cs[i + 1]; e++) {
-        const int32_t c = F->ce[e];
-        const int64_t q = c > 0 ? c - 1 : -c - 1;
-        if (!F->pvalid[q])
-          continue;
-        add3(fi, pf + 9 * q, c > 0 ? 1.0 : -1.0);
-        add3(ti, pf + 9 * q + (c > 0 ? 3 : 6), 1.0);
-      }
-    }
-    for (int64_t k = F->bk[b]; k < F->bk[b + 1]; k++) { /* the block's pairs, in order */
-      const int32_t i = F->pi[k], j = F->pj[k];
-      const int32_t c = F->cross_of[k];
-      if (c >= 0) { /* evaluated above: its lower particle's share */
-        if (!F->pvalid[c])
-          continue;
-        const double *q = pf + 9 * (int64_t)c;
-        if (i < j) {
-          add3(F->f + 3 * i, q, 1.0);
-          add3(F->t + 3 * i, q + 3, 1.0);
-        } else {
-          add3(F->f + 3 * j, q, -1.0);
-          add3(F->t + 3 * j, q + 6, 1.0);
-        }
-        continue;
-      }
-      const int sl = asleep ? pair_sleep(asleep, F, i, j) : 0;
-      if (sl == 2) /* two sleepers: frozen, their contact kept as is */
-        continue;
-      double Fo[3], t2[6] = {0, 0, 0, 0, 0, 0};
-      if (!pair_force(s, F, P, k, dt_hist, Fo, t2, t2 + 3))
-        continue;
-      if (sl)
-        dem_sleep_touch(s, a, perm[i], perm[j]);
-      add3(F->f + 3 * i, Fo, 1.0);
-      add3(F->f + 3 * j, Fo, -1.0);
-      add3(F->t + 3 * i, t2, 1.0);
-      add3(F->t + 3 * j, t2 + 3, 1.0);
-    }
-    for (int64_t i = p0; i < p1 && ng; i++) { /* scatter: the block's sums are complete */
-      const int64_t o = 3 * (int64_t)perm[i];
-      for (int c = 0; c < 3; c++) {
-        a->f[o + c] = F->f[3 * i + c];
-        a->t[o + c] = F->t[3 * i + c];
-      }
-    }
+  if (aligned) {
+    block_pairs(s, a, F, t, dt_hist);
+    return;
   }
+#pragma omp for schedule(static, 1)
+  for (int b = 0; b < F->nblk; b++)
+    block_pairs(s, a, F, b, dt_hist);
 }
 
 /* Plane walls of particle i (caller's index); histories into hist_out. */
@@ -820,25 +856,39 @@ static int walls_serial(DemState *s, const DemArrays *a, double dt_hist, int acc
   return err;
 }
 
-/* The walls pass by the threads of a team over contiguous ranges (range_start), each with
- * its own buffer; the buffers joined in thread order give the histories in the serial push
- * order, and the tool's contacts replayed in that order give the accumulators the serial
- * sums (dem_forces_join), so the result is the serial one bit for bit for every thread
- * count.  No barrier of its own. */
-static void walls_team(DemState *s, const DemArrays *a, double dt_hist, int accumulate) {
+/* Aligned: the blocks are the threads' ranges of every per-particle phase (the caller's
+ * order is the cell order, one block per thread). */
+static int team_aligned(const DemFast *F, int nt) {
+  return F->blocks && F->in_place && nt == F->nblk;
+}
+
+void dem_forces_range(const DemState *s, int t, int nt, int64_t n, int64_t *i0, int64_t *i1) {
+  const DemFast *F = s->fast;
+  if (team_aligned(F, nt)) {
+    *i0 = F->bp[t];
+    *i1 = F->bp[t + 1];
+  } else {
+    *i0 = range_start(F, n, t, nt);
+    *i1 = range_start(F, n, t + 1, nt);
+  }
+}
+
+/* The walls pass by the threads of a team over contiguous ranges (dem_forces_range), each
+ * with its own buffer; the buffers joined in thread order give the histories in the serial
+ * push order, and the tool's contacts replayed in that order give the accumulators the
+ * serial sums (dem_forces_join), so the result is the serial one bit for bit for every
+ * thread count.  No barrier of its own. */
+static void walls_team(DemState *s, const DemArrays *a, double dt_hist, int accumulate, int t,
+                       int nt) {
   DemFast *F = s->fast;
-  int t = 0, nt = 1;
-#ifdef _OPENMP
-  t = omp_get_thread_num();
-  nt = omp_get_num_threads();
-#endif
   if (t == 0)
     F->used = nt;
   DemWallBuf *B = &F->wb[t];
   B->hist.n = 0;
   B->nhits = 0;
-  B->err = walls_range(s, a, range_start(F, a->n, t, nt), range_start(F, a->n, t + 1, nt),
-                       dt_hist, accumulate, B);
+  int64_t i0, i1;
+  dem_forces_range(s, t, nt, a->n, &i0, &i1);
+  B->err = walls_range(s, a, i0, i1, dt_hist, accumulate, B);
 }
 
 /* Gravity, the pairs in pair order and the scatter, by one thread (through the buffers
@@ -899,14 +949,18 @@ int dem_forces_prepare(DemState *s, const DemArrays *a) {
 
 void dem_forces_team(DemState *s, const DemArrays *a, double dt_hist, int accumulate) {
   DemFast *F = s->fast;
+  int t = 0, nt = 1;
+#ifdef _OPENMP
+  t = omp_get_thread_num();
+  nt = omp_get_num_threads();
+#endif
   if (F->blocks) {
-    pairs_team(s, a, F, dt_hist);
+    pairs_team(s, a, F, dt_hist, team_aligned(F, nt), t);
   } else { /* not in block form (no cells): the serial pair pass */
 #pragma omp single
     pairs_whole(s, a, F, dt_hist);
   }
-  walls_team(s, a, dt_hist, accumulate);
-#pragma omp barrier
+  walls_team(s, a, dt_hist, accumulate, t, nt);
 }
 
 int dem_forces_join(DemState *s, int accumulate, double dt_acc) {
@@ -939,7 +993,7 @@ int dem_forces(DemState *s, const DemArrays *a, double dt_hist, int accumulate, 
   DemFast *F = s->fast;
   if (s->threads > 1) {
 #pragma omp parallel num_threads(s->threads)
-    dem_forces_team(s, a, dt_hist, accumulate);
+    dem_forces_team(s, a, dt_hist, accumulate); /* the region's end: every force complete */
     return dem_forces_join(s, accumulate, dt_acc);
   }
   pairs_whole(s, a, F, dt_hist);

@@ -7,11 +7,10 @@
  * the team loops (any thread count) give the same numbers bit for bit: each element goes
  * through the same expressions in the same order.
  *
- * The team loops are worksharing loops without a barrier of their own (nowait), meant to be
- * called by every thread of an enclosing parallel region (dem.c's sub-step loop).  They use
- * the static schedule over n particles, so a particle's kick, drift and displacement check
- * run on the same thread whichever of these loops it is in: one loop may follow another
- * without a barrier. */
+ * The range loops are what each thread of dem.c's parallel sub-step loop runs on its own
+ * particles [i0, i1) (dem_forces_range: the same range for the walls pass, so a particle's
+ * walls, kick, drift and displacement check all run on one thread and need no barrier
+ * between them). */
 #include "dem.h"
 
 static inline void kick_one(int64_t i, double *v, double *w, const double *f, const double *t,
@@ -35,12 +34,11 @@ void dem_drift(int64_t n, double *x, const double *v, double dt) {
     x[i] += v[i] * dt;
 }
 
-double dem_kick_drift_team(int64_t n, double *x, double *v, double *w, const double *f,
-                           const double *t, const double *m, const double *r, double half_dt,
-                           double dt, const double *x_ref) {
+double dem_kick_drift_range(int64_t i0, int64_t i1, double *x, double *v, double *w,
+                            const double *f, const double *t, const double *m, const double *r,
+                            double half_dt, double dt, const double *x_ref) {
   double dmax = 0;
-#pragma omp for schedule(static) nowait
-  for (int64_t i = 0; i < n; i++) {
+  for (int64_t i = i0; i < i1; i++) {
     kick_one(i, v, w, f, t, m, r, half_dt);
     double d[3];
     for (int k = 0; k < 3; k++) { /* the serial drift's x += v dt, element by element */
@@ -53,10 +51,9 @@ double dem_kick_drift_team(int64_t n, double *x, double *v, double *w, const dou
   return dmax;
 }
 
-void dem_kick_team(int64_t n, double *v, double *w, double *f, double *t, const double *m,
-                   const double *r, double half_dt, const uint8_t *asleep) {
-#pragma omp for schedule(static) nowait
-  for (int64_t i = 0; i < n; i++) {
+void dem_kick_range(int64_t i0, int64_t i1, double *v, double *w, double *f, double *t,
+                    const double *m, const double *r, double half_dt, const uint8_t *asleep) {
+  for (int64_t i = i0; i < i1; i++) {
     if (asleep && asleep[i]) /* held in place: dem_sleep_hold's zero force and torque */
       for (int k = 0; k < 3; k++)
         f[3 * i + k] = t[3 * i + k] = 0;
