@@ -26,7 +26,12 @@
  *     contiguous ranges of equal work, each with its own history buffer and a record of its
  *     tool contacts; the buffers joined in thread order are the serial push order and the
  *     records, added to the per-triangle accumulators and the draft force in that order, give
- *     the serial sums.  So the whole step is bit-identical for every thread count.
+ *     the serial sums.  So the whole step is bit-identical for every thread count.  In place
+ *     with one block per thread the ranges are the blocks (cut at equal pair + walls + kick
+ *     work), so a thread goes from its block to its walls without a barrier.
+ *   dem.c's sub-step loop holds one parallel region for a whole outer step and calls the
+ *     parts (dem_forces_prepare / _team / _join, dem.h); dem_forces makes a region of its own
+ *     for an evaluation outside that loop.
  *
  * Sleeping (sleep.c): the sleep flags and touched marks are indexed in the caller's order, so
  * the cell-ordered pair pass looks them up through perm.  A pair of two sleepers is skipped

@@ -14,6 +14,7 @@ dem_tests = {
   'threads': 'test_dem_threads.c',
   'sleep_threads': 'test_dem_sleep_threads.c',
   'surface_threads': 'test_dem_surface_threads.c',
+  'threads_limit': 'test_dem_threads_limit.c',
 }
 foreach name, src : dem_tests
   if not fs.exists(src)
