@@ -102,7 +102,7 @@ awk -v pols="$POLICIES" -v base="$BASELINE" '
     key = pl " " po " " sc " " t;
     if (!(key in w)) return;
     one = pl " - " sc " 1";
-    printf "| %s | %s | %s | %d | %.2f | %.2f | %.2f | %s | %s |\n", pl, po == "-" ? "(any: no OpenMP)" : po, sc == "bed" ? "bed" : "bed + tool", t, median(w[key]), median(c[key]), median(w[one]) / median(w[key]), s[key], median(l[key])
+    printf "| %s | %s | %s | %d | %.2f | %.2f | %.2f | %s | %s |\n", pl, po == "-" ? "(1 thread: none)" : po, sc == "bed" ? "bed" : "bed + tool", t, median(w[key]), median(c[key]), median(w[one]) / median(w[key]), s[key], median(l[key])
   }
   END {
     printf "| plugin | OMP_WAIT_POLICY | scene | threads | wall [s] (median) | cpu [s] (median) | speedup (wall 1 thread / wall) | sync points / sub-step | load1 |\n|---|---|---|---|---|---|---|---|---|\n";

@@ -535,7 +535,11 @@ static int substeps_team(WearEffect *e, DemState *s, DemArrays *a, int64_t nsub,
     free(part);
     return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory in the force loop");
   }
-  int rc_surf = 0, rc_rebuild = 0, rc_join = 0, rc_check = 0;
+  int rc_surf = 0, rc_rebuild = 0, rc_check = 0;
+  /* the join's error, by the parity of the sub-step that joins: the join after barrier 1 of
+   * sub-step k writes rc_join[k & 1] while the others may still be reading rc_join[(k - 1) &
+   * 1] there, so no thread can see an error that another has not (and wait for it alone) */
+  int rc_join[2] = {0, 0};
   /* written by step k + 1's first single only after barrier 2 of step k, which follows every
    * read of step k's values */
   double ds2 = 0, t_next = t0;
@@ -560,7 +564,7 @@ static int substeps_team(WearEffect *e, DemState *s, DemArrays *a, int64_t nsub,
       part[8 * t] = dem_kick_drift_range(i0, i1, a->x, a->v, a->w, a->f, a->t, a->m, a->r,
                                          0.5 * dt, dt, s->x_ref);
 #pragma omp barrier
-      if (rc_surf || rc_join) /* the same on every thread: all leave together */
+      if (rc_surf || rc_join[(k - 1) & 1]) /* the same on every thread: all leave together */
         break;
       double dp2 = 0;
       for (int q = 0; q < nt; q++)
@@ -570,25 +574,25 @@ static int substeps_team(WearEffect *e, DemState *s, DemArrays *a, int64_t nsub,
         {
           advance_to(s, t_next);
           if (pending)
-            rc_join = dem_forces_join(s, accumulate, dt);
-          if (!rc_join && pending && s->sleep.n)
-            rc_join = dem_sleep_keep_walls(s);
-          if (!rc_join)
+            rc_join[k & 1] = dem_forces_join(s, accumulate, dt);
+          if (!rc_join[k & 1] && pending && s->sleep.n)
+            rc_join[k & 1] = dem_sleep_keep_walls(s);
+          if (!rc_join[k & 1])
             rc_rebuild = rebuild(s, a, a->x, s->time, 0);
-          if (!rc_join && !rc_rebuild)
+          if (!rc_join[k & 1] && !rc_rebuild)
             rc_rebuild = dem_forces_prepare(s, a);
           s->steps++; /* counted as the serial loop does, before this step's check */
         }
-        if (rc_rebuild || rc_join)
+        if (rc_rebuild || rc_join[k & 1])
           break;
       } else {
 #pragma omp single nowait
         {
           advance_to(s, t_next);
           if (pending)
-            rc_join = dem_forces_join(s, accumulate, dt);
-          if (!rc_join && pending && s->sleep.n)
-            rc_join = dem_sleep_keep_walls(s);
+            rc_join[k & 1] = dem_forces_join(s, accumulate, dt);
+          if (!rc_join[k & 1] && pending && s->sleep.n)
+            rc_join[k & 1] = dem_sleep_keep_walls(s);
           s->steps++;
         }
       }
@@ -600,14 +604,15 @@ static int substeps_team(WearEffect *e, DemState *s, DemArrays *a, int64_t nsub,
 #pragma omp barrier
 #pragma omp single
         {
-          rc_join = dem_forces_join(s, accumulate, dt);
-          if (!rc_join && s->sleep.n)
-            rc_join = dem_sleep_keep_walls(s);
-          if (!rc_join)
+          if (!rc_join[k & 1]) /* keep an error of the join after barrier 1 */
+            rc_join[k & 1] = dem_forces_join(s, accumulate, dt);
+          if (!rc_join[k & 1] && s->sleep.n)
+            rc_join[k & 1] = dem_sleep_keep_walls(s);
+          if (!rc_join[k & 1])
             rc_check = nonfinite(e, s, a);
         }
         pending = 0;
-        if (rc_check || rc_join)
+        if (rc_check || rc_join[k & 1])
           break;
       }
     }
@@ -617,7 +622,7 @@ static int substeps_team(WearEffect *e, DemState *s, DemArrays *a, int64_t nsub,
     return wear_effect_error(e, WEAR_ERR_ARGUMENT, "surface positions failed");
   if (rc_rebuild)
     return wear_effect_error(e, rc_rebuild, "out of memory rebuilding the neighbour lists");
-  if (rc_join)
+  if (rc_join[0] || rc_join[1])
     return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory in the force loop");
   return rc_check;
 }
