@@ -573,7 +573,7 @@ class SoilSource:
         self.lap = 0      # passes over the interior started so far, minus one
         self.dropped = 0  # spheres left out at the seams of a wrap
         self.last = None  # (source index, lap) of each sphere of the latest take
-        self.handed = 0   # histories handed to copies (a pair counts once per end written)
+        self.handed = 0   # histories handed to copies (a pair counts once per row written)
         self.copy_id = np.full(len(self.r), -1, dtype=np.int64)  # id of each latest copy
         self.copy_lap = np.full(len(self.r), -1, dtype=np.int64)
 
@@ -656,13 +656,18 @@ class SoilSource:
         self.copy_lap[src] = lap
         if self.h_count == 0 or len(ids) == 0:
             return 0
+        # a pair with both copies in this call goes on the row of the one added first only
+        # (the plugin reads a pair from either end): from both ends a sphere with 9 contacts
+        # needed 2 + 7 x 9 = 65 field components, over the core's 64
+        pos = np.full(len(self.r), len(ids), dtype=np.int64)
+        pos[src] = np.arange(len(ids))
         slots = []
         for k in range(len(ids)):
             e = np.arange(self.h_start[src[k]], self.h_start[src[k] + 1])
             b = self.h_partner[e]
             wall = b < 0
             mate = np.zeros(len(b), dtype=bool)
-            mate[~wall] = self.copy_lap[b[~wall]] == lap[k]
+            mate[~wall] = (self.copy_lap[b[~wall]] == lap[k]) & (pos[b[~wall]] > k)
             e = e[wall | mate]
             part = np.where(self.h_partner[e] < 0, self.h_partner[e],
                             self.copy_id[np.maximum(self.h_partner[e], 0)])
@@ -781,7 +786,7 @@ class ToolPass:
                 f"particle-steps ({self.awake_steps:.3g} awake), max {self.max_particles} particles>")
 
 
-def tool_pass(source, tool, speed, depth, travel, zones=None, window=None, duration=1e-3,
+def tool_pass(source, tool, speed, depth, travel, zones=None, window=None, duration=5e-4,
               start=None, time_step_fraction=0.15, wall_material="65Mn",
               **dem_params):
     """Drive ``tool`` = (nodes, tris) (tool-local: leading edge at x = 0, bottom at z = 0,
@@ -798,8 +803,10 @@ def tool_pass(source, tool, speed, depth, travel, zones=None, window=None, durat
     the study is in docs/dem.md): the front sleeps, so each new slab continues a still
     packing, and its last three diameters are held (default hold_distance = ahead - 3
     diameters; 0: not held), so the cut face does not slump.  duration: the outer step (s); a sleeper touched by a moving particle wakes at the
-    next outer step, and with 2.5 ms steps that lag raised the draft (docs/dem.md), with 1 ms
-    it did not.  Keyword arguments go to the dem effect (sleep_distance, rolling, ...).
+    next outer step, so the step is the sleepers' lag: with 2.5 ms steps it raised the draft,
+    with 1 ms it lowered CNSP and the draft at 2 depths (-14 %, -19 % at 120 mm on seed 13),
+    with 0.5 ms it did not (+3 %, +3 %) at the same CPU time (docs/dem.md).  Keyword
+    arguments go to the dem effect (sleep_distance, rolling, ...).
     zones: a Zones (default: thirds of the travel), on the tool's leading-edge x.
     Returns a ToolPass."""
     import time as _time

@@ -12,6 +12,9 @@
 #include <string.h>
 
 #include "dem.h"
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 static const WearParamSpec params[] = {
   {"time_step_fraction", WEAR_PARAM_REAL, "1", 0.15, NULL, 0, 100, 1, 0, NULL,
@@ -103,6 +106,7 @@ static void state_free(void *p) {
   for (int k = 0; k < s->nsurf; k++) {
     free(s->surfs[k].x);
     free(s->surfs[k].x_ref);
+    free(s->surfs[k].x_next);
   }
   free(s->surfs);
   dem_forces_free(s);
@@ -283,8 +287,9 @@ static int dem_setup(WearEffect *e, void *state, WearScene *scene) {
     S->tris = wear_surface_tris(S->s);
     S->x = malloc((size_t)(S->nnodes ? S->nnodes : 1) * 3 * sizeof *S->x);
     S->x_ref = malloc((size_t)(S->nnodes ? S->nnodes : 1) * 3 * sizeof *S->x_ref);
+    S->x_next = malloc((size_t)(S->nnodes ? S->nnodes : 1) * 3 * sizeof *S->x_next);
     s->nsurf = k + 1;
-    if (!S->x || !S->x_ref)
+    if (!S->x || !S->x_ref || !S->x_next)
       return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory for surface '%s'",
                                wear_surface_name(S->s));
     if (S->ntris > INT32_MAX)
@@ -378,15 +383,9 @@ static int rebuild(DemState *s, const DemArrays *a, const double *xb, double tb,
   return WEAR_OK;
 }
 
-static int need_rebuild(const DemState *s, const DemArrays *a) {
-  double dp = 0, ds = 0; /* max is exact in any order: threads change nothing */
-#pragma omp parallel for schedule(static) num_threads(s->threads) if (s->threads > 1) \
-    reduction(max : dp)
-  for (int64_t i = 0; i < a->n; i++) {
-    double d[3] = {a->x[3 * i] - s->x_ref[3 * i], a->x[3 * i + 1] - s->x_ref[3 * i + 1],
-                   a->x[3 * i + 2] - s->x_ref[3 * i + 2]};
-    dp = fmax(dp, dem_dot(d, d));
-  }
+/* Largest squared displacement of a surface node since the last rebuild. */
+static double surface_shift2(const DemState *s) {
+  double ds = 0;
   for (int k = 0; k < s->nsurf; k++) {
     const DemSurface *S = &s->surfs[k];
     for (int64_t v = 0; v < S->nnodes; v++) {
@@ -395,9 +394,24 @@ static int need_rebuild(const DemState *s, const DemArrays *a) {
       ds = fmax(ds, dem_dot(d, d));
     }
   }
-  dp = sqrt(dp);
-  ds = sqrt(ds);
+  return ds;
+}
+
+/* The skin is used up: from the largest squared displacements of a particle and of a surface
+ * node since the last rebuild (a max is exact in any order: threads change nothing). */
+static int rebuild_due(const DemState *s, double dp2, double ds2) {
+  const double dp = sqrt(dp2), ds = sqrt(ds2);
   return 2 * dp > s->skin || dp + ds > s->skin;
+}
+
+static int need_rebuild(const DemState *s, const DemArrays *a) {
+  double dp = 0;
+  for (int64_t i = 0; i < a->n; i++) {
+    double d[3] = {a->x[3 * i] - s->x_ref[3 * i], a->x[3 * i + 1] - s->x_ref[3 * i + 1],
+                   a->x[3 * i + 2] - s->x_ref[3 * i + 2]};
+    dp = fmax(dp, dem_dot(d, d));
+  }
+  return rebuild_due(s, dp, surface_shift2(s));
 }
 
 static int nonfinite(WearEffect *e, DemState *s, const DemArrays *a) {
@@ -463,6 +477,154 @@ static int history_error(WearEffect *e, int rc, const char *what) {
                            "id or -1 - wall, ht (m, 3), hr (N m, 3)), at most k slots used and "
                            "no particle its own partner; give another name or '' for none",
                            name, what);
+}
+
+/* Shift of the surfaces' next positions (x_next) since the last rebuild, as surface_shift2. */
+static double surface_shift2_next(const DemState *s) {
+  double ds = 0;
+  for (int k = 0; k < s->nsurf; k++) {
+    const DemSurface *S = &s->surfs[k];
+    for (int64_t v = 0; v < S->nnodes; v++) {
+      double d[3] = {S->x_next[3 * v] - S->x_ref[3 * v], S->x_next[3 * v + 1] - S->x_ref[3 * v + 1],
+                     S->x_next[3 * v + 2] - S->x_ref[3 * v + 2]};
+      ds = fmax(ds, dem_dot(d, d));
+    }
+  }
+  return ds;
+}
+
+/* The clock and the surfaces to the next sub-step: x_next becomes x. */
+static void advance_to(DemState *s, double t) {
+  s->time = t;
+  for (int k = 0; k < s->nsurf; k++) {
+    double *x = s->surfs[k].x;
+    s->surfs[k].x = s->surfs[k].x_next;
+    s->surfs[k].x_next = x;
+  }
+}
+
+/* The sub-steps of an outer step with threads > 1, all in one parallel region, so that the
+ * threads are woken once per outer step instead of once per phase (a thread that waits
+ * without spinning, OMP_WAIT_POLICY=passive, sleeps at every join; docs/dem_performance.md).
+ * The serial loop's phases in the same order; each thread owns a range of particles
+ * (dem_forces_range: in place, its block of the pair pass) for its walls pass, its kicks, its
+ * drift and its share of the rebuild check, so that these need no barrier between them.  Per
+ * sub-step:
+ *   1. one thread computes the surfaces at the new time into x_next (and their shift since
+ *      the last rebuild) while every thread kicks and drifts its range, keeping its largest
+ *      displacement; barrier 1 (the rebuild check needs every particle);
+ *   2. every thread takes the max over the threads (the same answer on each); one thread sets
+ *      the clock, swaps x_next in (nobody reads the surfaces until barrier 2) and joins the
+ *      last evaluation's wall histories and tool contacts; on a rebuild it rebuilds while the
+ *      others wait (every ~100 sub-steps);
+ *   3. dem_forces_team: the cross pairs (barrier 2), then each thread its block and the walls
+ *      of its range (plus a barrier for the gather when the caller's order is not local, and
+ *      one after the blocks when they are not the ranges);
+ *   4. every thread kicks its range.  Every 64 sub-steps and at the last: a barrier, the join
+ *      and the non-finite check by one thread (two more).
+ * Two per sub-step then, against sixteen with one parallel region per phase (measured:
+ * bench/dem_threads.sh with COUNT_SYNC=1).  Every number goes through the serial loop's
+ * expressions in the serial order, so the result is bit-identical to threads = 1.  An error
+ * is noted by the thread that meets it and acted on by all after the next barrier. */
+static int substeps_team(WearEffect *e, DemState *s, DemArrays *a, int64_t nsub, double dt,
+                         double t0) {
+  const int T = s->threads, accumulate = s->tool >= 0;
+  const uint8_t *asleep = s->sleep.n ? s->sleep.flag : NULL;
+  double *part = calloc((size_t)T * 8, sizeof *part); /* per thread, a cache line apart */
+  if (!part || dem_forces_prepare(s, a)) {
+    free(part);
+    return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory in the force loop");
+  }
+  int rc_surf = 0, rc_rebuild = 0, rc_check = 0;
+  /* the join's error, by the parity of the sub-step that joins: the join after barrier 1 of
+   * sub-step k writes rc_join[k & 1] while the others may still be reading rc_join[(k - 1) &
+   * 1] there, so no thread can see an error that another has not (and wait for it alone) */
+  int rc_join[2] = {0, 0};
+  /* written by step k + 1's first single only after barrier 2 of step k, which follows every
+   * read of step k's values */
+  double ds2 = 0, t_next = t0;
+#pragma omp parallel num_threads(T)
+  {
+    int t = 0, nt = 1, pending = 0; /* pending: the last evaluation is not joined yet */
+#ifdef _OPENMP
+    t = omp_get_thread_num();
+    nt = omp_get_num_threads();
+#endif
+    for (int64_t k = 0; k < nsub; k++) {
+      int64_t i0, i1;
+      dem_forces_range(s, t, nt, a->n, &i0, &i1);
+#pragma omp single nowait
+      {
+        t_next = t0 + (double)(k + 1) * dt;
+        for (int q = 0; q < s->nsurf; q++)
+          if (wear_surface_positions(s->surfs[q].s, t_next, s->surfs[q].x_next) != WEAR_OK)
+            rc_surf = 1;
+        ds2 = surface_shift2_next(s);
+      }
+      part[8 * t] = dem_kick_drift_range(i0, i1, a->x, a->v, a->w, a->f, a->t, a->m, a->r,
+                                         0.5 * dt, dt, s->x_ref);
+#pragma omp barrier
+      if (rc_surf || rc_join[(k - 1) & 1]) /* the same on every thread: all leave together */
+        break;
+      double dp2 = 0;
+      for (int q = 0; q < nt; q++)
+        dp2 = fmax(dp2, part[8 * q]);
+      if (rebuild_due(s, dp2, ds2)) {
+#pragma omp single
+        {
+          advance_to(s, t_next);
+          if (pending)
+            rc_join[k & 1] = dem_forces_join(s, accumulate, dt);
+          if (!rc_join[k & 1] && pending && s->sleep.n)
+            rc_join[k & 1] = dem_sleep_keep_walls(s);
+          if (!rc_join[k & 1])
+            rc_rebuild = rebuild(s, a, a->x, s->time, 0);
+          if (!rc_join[k & 1] && !rc_rebuild)
+            rc_rebuild = dem_forces_prepare(s, a);
+          s->steps++; /* counted as the serial loop does, before this step's check */
+        }
+        if (rc_rebuild || rc_join[k & 1])
+          break;
+      } else {
+#pragma omp single nowait
+        {
+          advance_to(s, t_next);
+          if (pending)
+            rc_join[k & 1] = dem_forces_join(s, accumulate, dt);
+          if (!rc_join[k & 1] && pending && s->sleep.n)
+            rc_join[k & 1] = dem_sleep_keep_walls(s);
+          s->steps++;
+        }
+      }
+      dem_forces_team(s, a, dt, accumulate);
+      dem_forces_range(s, t, nt, a->n, &i0, &i1); /* a rebuild may have moved it */
+      dem_kick_range(i0, i1, a->v, a->w, a->f, a->t, a->m, a->r, 0.5 * dt, asleep);
+      pending = 1;
+      if ((k & 63) == 63 || k == nsub - 1) {
+#pragma omp barrier
+#pragma omp single
+        {
+          if (!rc_join[k & 1]) /* keep an error of the join after barrier 1 */
+            rc_join[k & 1] = dem_forces_join(s, accumulate, dt);
+          if (!rc_join[k & 1] && s->sleep.n)
+            rc_join[k & 1] = dem_sleep_keep_walls(s);
+          if (!rc_join[k & 1])
+            rc_check = nonfinite(e, s, a);
+        }
+        pending = 0;
+        if (rc_check || rc_join[k & 1])
+          break;
+      }
+    }
+  }
+  free(part);
+  if (rc_surf)
+    return wear_effect_error(e, WEAR_ERR_ARGUMENT, "surface positions failed");
+  if (rc_rebuild)
+    return wear_effect_error(e, rc_rebuild, "out of memory rebuilding the neighbour lists");
+  if (rc_join[0] || rc_join[1])
+    return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory in the force loop");
+  return rc_check;
 }
 
 static int dem_step(WearEffect *e, void *state, WearScene *scene, double *advance) {
@@ -546,9 +708,14 @@ static int dem_step(WearEffect *e, void *state, WearScene *scene, double *advanc
     dem_sleep_hold(s, &a);
   }
   const double t0 = s->time;
-  for (int64_t k = 0; k < nsub; k++) {
-    dem_kick(a.n, a.v, a.w, a.f, a.t, a.m, a.r, 0.5 * dt, s->threads);
-    dem_drift(a.n, a.x, a.v, dt, s->threads);
+  if (s->threads > 1) {
+    rc = substeps_team(e, s, &a, nsub, dt, t0);
+    if (rc)
+      return rc;
+  }
+  for (int64_t k = 0; k < nsub && s->threads == 1; k++) { /* serial: no OpenMP call */
+    dem_kick(a.n, a.v, a.w, a.f, a.t, a.m, a.r, 0.5 * dt);
+    dem_drift(a.n, a.x, a.v, dt);
     s->time = t0 + (double)(k + 1) * dt;
     if (s->nsurf && dem_surfaces_update(s, s->time))
       return wear_effect_error(e, WEAR_ERR_ARGUMENT, "surface positions failed");
@@ -566,7 +733,7 @@ static int dem_step(WearEffect *e, void *state, WearScene *scene, double *advanc
         return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory keeping the sleepers' "
                                  "wall contacts");
     }
-    dem_kick(a.n, a.v, a.w, a.f, a.t, a.m, a.r, 0.5 * dt, s->threads);
+    dem_kick(a.n, a.v, a.w, a.f, a.t, a.m, a.r, 0.5 * dt);
     s->steps++;
     if ((k & 63) == 63 || k == nsub - 1) {
       rc = nonfinite(e, s, &a);
