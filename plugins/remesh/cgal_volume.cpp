@@ -363,6 +363,56 @@ extern "C" int remesh_snap_boundary_nodes(const RemeshSurf *surface, int64_t nbt
   });
 }
 
+// A remeshed surface must keep the orientation of the surface it resamples: a triangle whose
+// normal points against the reference's at its centroid has been folded over onto its
+// neighbour (seen after CGAL 5.5's isotropic remeshing of the worn chisel at 4 mm: a triangle
+// on a plane face flipped across its neighbour's edge).  Such a fold makes a 180 degree "sharp"
+// edge whose feature curve crosses another feature curve between their vertices, and Mesh_3's
+// edge protection then shrinks its balls there to zero (Protect_edges_sizing_field.h's
+// "minimal_size_ > 0 || sq_d > 0").  Nearly flat triangles (height < 1e-6 of the longest edge),
+// of either surface, have no meaningful normal and are left out (the caller counts those of
+// the remeshed surface as degenerate already).
+extern "C" int remesh_count_flipped(const RemeshSurf *reference, const RemeshSurf *surface,
+                                    int64_t *nflipped, double where[3], char *msg,
+                                    size_t msglen) {
+  *nflipped = 0;
+  where[0] = where[1] = where[2] = 0;
+  quiet_cgal();
+  return guarded(msg, msglen, "checking the remeshed surface's orientation", [&]() -> int {
+    if (!reference || !surface || reference->nt < 1 || !reference->xyz || !reference->tris ||
+        surface->nt < 0 || (surface->nt && (!surface->xyz || !surface->tris)))
+      throw Failure{REMESH_ERR_ARGUMENT, "flip check: a NULL or empty surface"};
+    for (int64_t i = 0; i < 3 * surface->nt; i++)
+      if (surface->tris[i] < 0 || surface->tris[i] >= surface->nv)
+        throw Failure{REMESH_ERR_RANGE, "flip check: triangle " + std::to_string(i / 3) +
+                                          " has node " + std::to_string(surface->tris[i]) +
+                                          ", outside 0.." + std::to_string(surface->nv - 1)};
+    Mesh sm;
+    surface_mesh(reference, sm, "flip check: reference ");
+    Tree tree(faces(sm).first, faces(sm).second, sm);
+    tree.accelerate_distance_queries();
+    for (int64_t t = 0; t < surface->nt; t++) {
+      const int64_t *c = surface->tris + 3 * t;
+      double n[3], m[3];
+      if (!unit_normal(surface->xyz, c, n))
+        continue;
+      const double *a = surface->xyz + 3 * c[0], *b = surface->xyz + 3 * c[1],
+                   *d = surface->xyz + 3 * c[2];
+      Point g((a[0] + b[0] + d[0]) / 3, (a[1] + b[1] + d[1]) / 3, (a[2] + b[2] + d[2]) / 3);
+      F f = tree.closest_point_and_primitive(g).second;
+      if (!unit_normal(reference->xyz, reference->tris + 3 * (int64_t)f.idx(), m))
+        continue;
+      if (n[0] * m[0] + n[1] * m[1] + n[2] * m[2] < 0 && (*nflipped)++ == 0) {
+        where[0] = g.x();
+        where[1] = g.y();
+        where[2] = g.z();
+      }
+    }
+    msg[0] = 0;
+    return REMESH_OK;
+  });
+}
+
 extern "C" int remesh_kept_cells_boundary(int64_t nnodes, const double *xyz,
                                           const unsigned char *volume_node, int64_t ncells,
                                           const int64_t *cells, int64_t not_surface,

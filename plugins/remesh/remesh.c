@@ -474,6 +474,23 @@ static int remesh_step(WearEffect *e, void *state, WearScene *scene, double *adv
                       "the surface as it was",
                       (long long)rep.ndegenerate_out);
       tosurf = &surf;
+    } else {
+      /* a triangle folded over its neighbour is no degenerate triangle but is as bad for
+       * Mesh_3 (its 180 degree edge is a feature curve crossing another one: the edge
+       * protection fails; remesh_count_flipped): the checked input instead, likewise */
+      int64_t nflipped = 0;
+      double at[3];
+      if ((rc = remesh_count_flipped(&surf, &rs, &nflipped, at, msg, sizeof msg))) {
+        rc = wear_effect_error(e, rc, "surface remeshing: %s", msg);
+        goto out;
+      }
+      if (nflipped > 0) {
+        wear_effect_log(e, WEAR_LOG_WARNING,
+                        "isotropic remeshing folded %lld triangles over their neighbours (first "
+                        "near (%.6g, %.6g, %.6g) m); tetrahedralising the surface as it was",
+                        (long long)nflipped, at[0], at[1], at[2]);
+        tosurf = &surf;
+      }
     }
   }
   const int conserve = wear_effect_bool(e, "conserve_volume");

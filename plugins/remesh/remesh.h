@@ -120,6 +120,13 @@ int remesh_snap_boundary_nodes(const RemeshSurf *surface, int64_t nbtris, const 
                                int64_t nnodes, int64_t ntets, const int64_t *tets, double *xyz,
                                double tol, RemeshVolReport *rep, char *msg, size_t msglen);
 
+/* Triangles of surface (a resampling of reference) whose normal points against the normal of
+ * the reference triangle nearest their centroid: folded over onto a neighbour.  Nearly flat
+ * triangles of either are not counted.  *nflipped, and where[] the first one's centroid (m).
+ * REMESH_OK, or an error naming the bad argument. */
+int remesh_count_flipped(const RemeshSurf *reference, const RemeshSurf *surface,
+                         int64_t *nflipped, double where[3], char *msg, size_t msglen);
+
 /* The boundary of a set of kept cells (cgal_tetrahedralise takes Mesh_3's kept cells as the
  * mesh): every face of exactly one cell, in cell order and face order, outward (the opposite
  * node on its inner side, by the exact orientation predicate), into *btris (malloc'ed,
