@@ -21,7 +21,8 @@ foreach name, src : remesh_tests
 endforeach
 # Internal entry points of the Mesh_3 unit (remesh.h), driven with hand-made meshes: the
 # boundary-node snap's undo and the refusal of a boundary off the surface (no surface input
-# made Mesh_3 reach either; see the files).  They link the Mesh_3 static library directly.
+# made Mesh_3 reach either; see the files), and the check for triangles the surface remesh
+# folded (met at 4 mm on the worn chisel, a study of seconds, not a test).  They link the Mesh_3 static library directly.
 foreach name, src : {'snap': 'test_remesh_snap.c', 'kept_cells': 'test_remesh_kept_cells.c',
                       'flip': 'test_remesh_flip.c'}
   exe = executable('test_remesh_' + name, src, dependencies: [cgal_mesh3_dep, m_dep])
