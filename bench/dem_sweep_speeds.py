@@ -185,15 +185,18 @@ def main():
     if ONLY in (None, "s-study"):
         jobs += [("s-study", s, 1.5) for s in S_STUDY]
     if ONLY in (None, "speeds"):
-        jobs += [("speeds", S_FINE, v) for v in SPEEDS]
+        # cheapest first (the steps go as 1 / speed), so a stopped run keeps the most speeds
+        jobs += [("speeds", S_FINE, v) for v in sorted(SPEEDS, key=lambda v: -v)]
     print(f"dem_sweep_speeds: {len(jobs)} passes, cache {CACHE}", flush=True)
     rows = []
     for study, s, v in jobs:
+        print(f"{time.strftime('%H:%M:%S')} {study}: s = {s:g}, {v:g} m/s", flush=True)
         row = dict(one_pass(s, v), study=study)
         tr, cnsp, _ = SEED[v]
         row.update(seed_tr=tr, seed_cnsp=cnsp, draft_vs_seed=row["draft"] / tr - 1,
                    cnsp_x_s2_vs_seed=row["cnsp_x_s2"] / cnsp - 1)
         rows.append(row)
+    rows.sort(key=lambda r: (r["study"], -r["s"], r["speed"]))
     path = os.path.join(OUT_DIR, "dem_sweep.csv")
     with open(path, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=COLUMNS, extrasaction="ignore")

@@ -520,6 +520,9 @@ def soil_bin_recipe(path):
 # bed overlap by ~1e-3 R (its weight on Hertz springs), a sphere that moved into the new slab's
 # place overlaps far more and is left out.
 _SEAM_TOL = 0.01
+# The most history slots a row of the history field holds: a particle field has at most 64
+# components (the core's limit), a row is 2 + 7 per slot
+HISTORY_SLOTS_MAX = (64 - 2) // 7
 
 class SoilSource:
     """Settled soil cut in slabs along x from a bin saved by ``soil_bin``.
@@ -573,7 +576,8 @@ class SoilSource:
         self.lap = 0      # passes over the interior started so far, minus one
         self.dropped = 0  # spheres left out at the seams of a wrap
         self.last = None  # (source index, lap) of each sphere of the latest take
-        self.handed = 0   # histories handed to copies (a pair counts once per end written)
+        self.handed = 0   # histories handed to copies (each pair once, on its lower id's row)
+        self.cut = 0      # histories left out: a row would need more than HISTORY_SLOTS_MAX
         self.copy_id = np.full(len(self.r), -1, dtype=np.int64)  # id of each latest copy
         self.copy_lap = np.full(len(self.r), -1, dtype=np.int64)
 
@@ -649,47 +653,76 @@ class SoilSource:
     def hand_over(self, scene, picked, ids):
         """Give the copies just added to ``scene`` (the last len(ids) particles; ``picked``:
         their (source index, lap)) the histories they had in the bin, through the dem effect's
-        history field: pairs with copies of the same lap and plane walls.  Returns the number
-        of histories handed over."""
+        history field: pairs with copies of the same lap and plane walls.  A pair goes on the
+        row of its lower id (an earlier copy's row when the partner was laid out before), as
+        the effect writes them, so a row needs no more slots than the effect's own; a row
+        that would still need more than the field holds (HISTORY_SLOTS_MAX) keeps the first
+        ones and the rest start without a spring (counted in ``cut``).  Returns the number of
+        histories handed over."""
         src, lap = picked
+        ids = np.asarray(ids, dtype=np.int64)
         self.copy_id[src] = ids
         self.copy_lap[src] = lap
         if self.h_count == 0 or len(ids) == 0:
             return 0
-        slots = []
+        new = set(int(i) for i in ids)
+        slots = {}  # row's particle id -> [(partner id or -1 - wall, source entry, sign)]
         for k in range(len(ids)):
+            own = int(ids[k])
+            slots.setdefault(own, [])
             e = np.arange(self.h_start[src[k]], self.h_start[src[k] + 1])
             b = self.h_partner[e]
             wall = b < 0
             mate = np.zeros(len(b), dtype=bool)
             mate[~wall] = self.copy_lap[b[~wall]] == lap[k]
-            e = e[wall | mate]
-            part = np.where(self.h_partner[e] < 0, self.h_partner[e],
-                            self.copy_id[np.maximum(self.h_partner[e], 0)])
-            slots.append((part, e))
-        need = max(len(q[0]) for q in slots)
+            for q in e[wall | mate]:
+                if self.h_partner[q] < 0:
+                    slots[own].append((int(self.h_partner[q]), q, 1.0))
+                    continue
+                other = int(self.copy_id[self.h_partner[q]])
+                if other > own:    # on this row, as seen from this copy
+                    slots[own].append((other, q, 1.0))
+                elif other not in new:  # an earlier copy's row, turned round
+                    slots.setdefault(other, []).append((own, q, -1.0))
+                # else: both new, the lower id's turn writes it
+        name = self.history_field
+        p_ids = np.asarray(scene.particles.array("ids"))
+        order = np.argsort(p_ids, kind="stable")
+        keys = np.fromiter(slots, dtype=np.int64, count=len(slots))
+        index = order[np.searchsorted(p_ids[order], keys)]
+        have = scene.field_info(name)["ncomp"] if name in scene.fields else 0
+        old = np.asarray(scene.field(name)) if have else None
+        used = {}
+        for key, i in zip(keys, index):  # slots already written on an earlier copy's row
+            used[int(key)] = int(old[i, 1]) if old is not None and old[i, 0] == key else 0
+        need = min(HISTORY_SLOTS_MAX, max(used[k] + len(v) for k, v in slots.items()))
         if need == 0:
             return 0
         ncomp = 2 + 7 * need
-        name = self.history_field
-        if name in scene.fields:
-            have = scene.field_info(name)["ncomp"]
-            if have >= ncomp:
-                ncomp = have
-            else:  # the effect writes it again, as wide as it needs, after every outer step
-                scene.remove_field(name)
+        if have >= ncomp:
+            ncomp = have
+        elif have:  # the effect writes it again, as wide as it needs, after every outer step
+            scene.remove_field(name)
+            for k in used:  # the new field starts empty
+                used[k] = 0
         view = scene.add_field(name, "1", "particle", ncomp)
-        rows = view[len(view) - len(ids):]
+        cap = (ncomp - 2) // 7
         handed = 0
-        for k, (part, e) in enumerate(slots):
-            rows[k, :] = 0
-            rows[k, 0] = ids[k]
-            rows[k, 1] = len(part)
-            for q in range(len(part)):
-                rows[k, 2 + 7 * q] = part[q]
-                rows[k, 3 + 7 * q: 6 + 7 * q] = self.h_ht[e[q]]
-                rows[k, 6 + 7 * q: 9 + 7 * q] = self.h_hr[e[q]]
-            handed += len(part)
+        for key, i in zip(keys, index):
+            entries = slots[int(key)]
+            row = view[i]
+            u = used[int(key)]
+            if u == 0:
+                row[:] = 0
+                row[0] = key
+            keep = entries[:max(0, cap - u)]
+            self.cut += len(entries) - len(keep)
+            for n, (partner, q, sign) in enumerate(keep, start=u):
+                row[2 + 7 * n] = partner
+                row[3 + 7 * n: 6 + 7 * n] = sign * self.h_ht[q]
+                row[6 + 7 * n: 9 + 7 * n] = sign * self.h_hr[q]
+            row[1] = u + len(keep)
+            handed += len(keep)
         self.handed += handed
         return handed
 
@@ -915,7 +948,7 @@ def tool_pass(source, tool, speed, depth, travel, zones=None, window=None, durat
                       zone=zone, draft=d, draft_err=de, vertical=vz, vertical_err=vze,
                       contacts=c, contacts_err=ce, particle_steps=pstep, awake_steps=awake,
                       max_particles=maxp, final_particles=len(scene.particles),
-                      seam_dropped=src.dropped, histories=src.handed,
+                      seam_dropped=src.dropped, histories=src.handed, histories_cut=src.cut,
                       inserted=inserted, removed=removed, dropped=dropped, wall_time=wall,
                       window=window, speed=speed, depth=depth, travel=travel,
                       test_rows=int(np.sum(test)))
