@@ -51,6 +51,8 @@ def _speed_panel(ax, rows, col, err, seed_col, title, ylabel):
                                      f"seed 001 EDEM: {y[seed_col]:g}"))
     by_s = {}
     for r in rows:
+        if r.get("variant", "window") not in ("window", ""):
+            continue
         by_s.setdefault(r["s"], {})[r["speed"]] = r  # a pass in both studies counts once
     for s, passes in sorted(by_s.items()):
         pts = sorted((v, r[col], r[err]) for v, r in passes.items())
@@ -73,7 +75,33 @@ def _legend(x, y, rows):
     return parts
 
 
+def _shortcut_panel(ax, rows):
+    """Draft and CNSP x s^2 of each shortcut variant relative to the window pass (same s)."""
+    parts = ax.frame("shortcuts at s = 3, 1.5 m/s: variant / window - 1", "", "relative (%)")
+    base = {r["s"]: r for r in rows if r["study"] == "shortcuts" and r["variant"] == "window"}
+    var = [r for r in rows if r["study"] == "shortcuts" and r["variant"] != "window"
+           and r["s"] in base]
+    for k, r in enumerate(var):
+        b = base[r["s"]]
+        for j, (col, err, c) in enumerate((("draft", "draft_err", "#1f77b4"),
+                                            ("cnsp", "cnsp_err", "#2ca02c"))):
+            v = 100 * (r[col] / b[col] - 1)
+            e = 100 * abs(r[col] / b[col]) * ((r[err] / r[col]) ** 2
+                                              + (b[err] / b[col]) ** 2) ** 0.5
+            x = ax.X(k + 0.85 + 0.3 * j)
+            parts.append(svg_plot.errorbar(x, ax.Y(max(ax.y0, v - 2 * e)),
+                                           ax.Y(min(ax.y1, v + 2 * e)), c))
+            parts.append(svg_plot.marker(x, ax.Y(min(max(v, ax.y0), ax.y1)), c, 3,
+                                         f"{r['variant']} {col}: {v:+.0f} +- {e:.0f} %"))
+        parts.append(svg_plot.text(ax.X(k + 1), ax.Y(ax.y0) + 16, r["variant"], 10, "middle"))
+    parts.append(svg_plot.text(ax.X(0.55), ax.Y(ax.y1) + 14, "draft", 10, colour="#1f77b4"))
+    parts.append(svg_plot.text(ax.X(0.55), ax.Y(ax.y1) + 28, "CNSP", 10, colour="#2ca02c"))
+    return parts
+
+
 def plot(rows, path, cache=None):
+    shortcuts = [r for r in rows if r["study"] == "shortcuts"]
+    rows = [r for r in rows if r.get("variant", "window") in ("window", "")]
     speeds = [r["speed"] for r in rows]
     xlim = (min(speeds + [1.0]) - 0.2, max(speeds + [3.0]) + 0.2)
     tr = [r["seed_tr"] for r in rows] + [r["draft"] + 2 * r["draft_err"] for r in rows] + \
@@ -90,6 +118,10 @@ def plot(rows, path, cache=None):
     parts += _speed_panel(a2, rows, "cnsp_x_s2", "cnsp_x_s2_err", 1,
                           "contacts on the sweep (CNSP) x s^2", "CNSP x s^2")
     parts += _legend(w * 2 + 10, 50, rows)
+    if any(r["variant"] != "window" for r in shortcuts):
+        n = sum(r["variant"] != "window" for r in shortcuts)
+        a4 = svg_plot.Axes(2 * w, h, w, h, 58, (0.5, n + 0.5), (-60.0, 60.0))
+        parts += _shortcut_panel(a4, shortcuts)
     width = 3 * w
     series = []
     for r in rows:
@@ -124,13 +156,13 @@ def plot(rows, path, cache=None):
 
 
 def markdown(rows):
-    head = ("| study | s (R mm) | speed (m/s) | draft (N) | seed TR (N) | draft vs seed | "
+    head = ("| study | variant | s (R mm) | speed (m/s) | draft (N) | seed TR (N) | draft vs seed | "
             "CNSP | CNSP x s^2 | seed CNSP | vs seed | vertical (N) | particles (max) | "
-            "particle-steps (awake) | CPU s (load) |\n|" + "---|" * 14)
+            "particle-steps (awake) | CPU s (load) |\n|" + "---|" * 15)
     out = [head]
     for r in rows:
         out.append(
-            f"| {r['study']} | {r['s']:g} ({1e3 * r['radius']:g}) | {r['speed']:g} | "
+            f"| {r['study']} | {r.get('variant') or 'window'} | {r['s']:g} ({1e3 * r['radius']:g}) | {r['speed']:g} | "
             f"{r['draft']:.1f} ± {r['draft_err']:.1f} | {r['seed_tr']:g} | "
             f"{100 * r['draft_vs_seed']:+.0f} % | {r['cnsp']:.0f} ± {r['cnsp_err']:.0f} | "
             f"{r['cnsp_x_s2']:.0f} | {r['seed_cnsp']:g} | {100 * r['cnsp_x_s2_vs_seed']:+.0f} % | "

@@ -13,6 +13,8 @@ the sizes).  Two studies:
 
   s-study   at 1.5 m/s, s = 3 and 2 (--s 3,2,1.5 adds 1.5): do draft and CNSP x s^2 converge?
   speeds    at 1, 1.5, 2, 3 m/s at the finest s run (--s-fine, default 2)
+  shortcuts at s = 3 and 1.5 m/s: the window against the full bin, a bin 150 mm wider and
+            a bed 30 mm deeper, one at a time
 
 Settled bins and finished passes are cached in out/dem_sweep/ (not in git): a second run only
 writes the CSV, the plot and the table; delete a pass's files there to rerun it.  Writes
@@ -21,7 +23,7 @@ docs/dem_sweep.csv and docs/dem_sweep.svg (--quick: a tiny version, a 0.4 x scal
 
 usage (repository root; a build with the dem plugin, see docs/dem.md):
     PYTHONPATH=build WEAR_DATA_PATH=data WEAR_PLUGIN_PATH=build/plugins/dem \
-        nice -n 5 python3 bench/dem_sweep_speeds.py [--quick] [--only s-study|speeds]
+        nice -n 5 python3 bench/dem_sweep_speeds.py [--quick] [--only s-study|speeds|shortcuts]
         [--s 3,2] [--s-fine 2] [--plot]
 --plot only redraws the SVG and reprints the table from the CSV.
 """
@@ -93,9 +95,18 @@ def sweep_tool():
     return m["nodes"] * SCALE, m["tris"]
 
 
-def source_bin(s):
+# The shortcuts measured one at a time at s = 3 and 1.5 m/s (--only shortcuts): the window
+# against the full bin, and the bin 150 mm wider (125 mm beside each tip) or 30 mm deeper
+# (the seed's 90 mm below the sweep).  name: (window, bin width m, bed depth asked m)
+VARIANTS = {"": (WINDOW, WIDTH, BED), "full": (None, WIDTH, BED),
+            "wide": (WINDOW, WIDTH + 0.15, BED), "deep": (WINDOW, WIDTH, BED + 0.03)}
+S_SHORTCUTS = 3.0 if not QUICK else 3.0
+
+
+def source_bin(s, width=WIDTH, bed=BED):
     """The settled bin of soil scaled by s, built once (cached with its measurements)."""
-    name = f"bin_s{s:g}_seed{SEED_NO}"
+    name = f"bin_s{s:g}_seed{SEED_NO}" + ("" if (width, bed) == (WIDTH, BED) else
+                                           f"_w{width:g}_d{bed:g}")
     path, meta_path = os.path.join(CACHE, name + ".h5"), os.path.join(CACHE, name + ".json")
     if not os.path.exists(meta_path):
         c0, w0 = time.process_time(), time.perf_counter()
@@ -107,7 +118,7 @@ def source_bin(s):
         # bench/dem_accuracy.py): then 0.2
         for fill in (0.25, 0.2):
             try:
-                b = dem.soil_bin((SRC_LX, WIDTH, BED), seed=SEED_NO, radius=R0 * s, path=path,
+                b = dem.soil_bin((SRC_LX, width, bed), seed=SEED_NO, radius=R0 * s, path=path,
                                  insert_fraction=fill, time_step_fraction=0.3,
                                  ke_per_particle=1e-10 * s ** 3, max_time=1.0)
                 break
@@ -128,31 +139,34 @@ def source_bin(s):
         return path, json.load(f)
 
 
-def one_pass(s, speed):
-    """One window pass (cached: a JSON of the results and an .npz of the series)."""
-    key = f"s{s:g}_v{speed:g}"
+def one_pass(s, speed, variant=""):
+    """One pass (cached: a JSON of the results and an .npz of the series)."""
+    key = f"s{s:g}_v{speed:g}" + (f"_{variant}" if variant else "")
+    window, width, bed = VARIANTS[variant]
     res_path = os.path.join(CACHE, f"pass_{key}.json")
     if os.path.exists(res_path):
         with open(res_path) as f:
             return json.load(f)
-    path, meta = source_bin(s)
+    path, meta = source_bin(s, width, bed)
     nodes, tris = sweep_tool()
     load0 = os.getloadavg()[0]
     c0, w0 = time.process_time(), time.perf_counter()
     r = dem.tool_pass(dem.SoilSource(path), (nodes, tris), speed, DEPTH, TRAVEL,
-                      zones=dem.Zones(*TEST), window=WINDOW, duration=DURATION,
+                      zones=dem.Zones(*TEST), window=window, duration=DURATION,
                       sleep_distance=SLEEP, threads=1)
     cpu, wall = time.process_time() - c0, time.perf_counter() - w0
     test = r.zone == 1
     d, de, drho = dem_accuracy_pass.mean_err(r.draft_series[test])
     v, ve, _ = dem_accuracy_pass.mean_err(r.vertical_series[test])
     c, ce, _ = dem_accuracy_pass.mean_err(r.contacts_series[test])
-    row = dict(key=key, s=s, speed=speed, depth=DEPTH, radius=R0 * s, draft=d, draft_err=de,
+    row = dict(key=key, s=s, speed=speed, variant=variant or "window",
+               window="" if window is None else f"{window[0]:g}/{window[1]:g}", width=width, depth=DEPTH, radius=R0 * s, draft=d, draft_err=de,
                draft_rho=drho, vertical=v, vertical_err=ve, cnsp=c, cnsp_err=ce,
                cnsp_x_s2=c * s * s, test_rows=int(np.sum(test)),
                particle_steps=r.particle_steps, awake_steps=r.awake_steps,
                max_particles=r.max_particles, inserted=r.inserted, dropped=r.dropped,
-               seam_dropped=r.seam_dropped, cpu_s=cpu, wall_s=wall,
+               seam_dropped=r.seam_dropped, histories=r.histories,
+               histories_cut=getattr(r, "histories_cut", None), cpu_s=cpu, wall_s=wall,
                load=0.5 * (load0 + os.getloadavg()[0]), bin_count=meta["count"],
                bed_height=meta["bed_height"], core_bulk_density=meta["core_bulk_density"],
                bin_cpu_s=meta["cpu_s"])
@@ -167,10 +181,10 @@ def one_pass(s, speed):
     return row
 
 
-COLUMNS = ["study", "s", "speed", "radius", "depth", "draft", "draft_err", "draft_rho",
+COLUMNS = ["study", "variant", "window", "width", "s", "speed", "radius", "depth", "draft", "draft_err", "draft_rho",
            "vertical", "vertical_err", "cnsp", "cnsp_err", "cnsp_x_s2", "seed_tr", "seed_cnsp",
            "draft_vs_seed", "cnsp_x_s2_vs_seed", "test_rows", "particle_steps", "awake_steps",
-           "max_particles", "inserted", "dropped", "seam_dropped", "cpu_s", "wall_s", "load",
+           "max_particles", "inserted", "dropped", "seam_dropped", "histories", "histories_cut", "cpu_s", "wall_s", "load",
            "bin_count", "bed_height", "core_bulk_density", "bin_cpu_s"]
 
 
@@ -187,16 +201,23 @@ def main():
     if ONLY in (None, "speeds"):
         # cheapest first (the steps go as 1 / speed), so a stopped run keeps the most speeds
         jobs += [("speeds", S_FINE, v) for v in sorted(SPEEDS, key=lambda v: -v)]
+    if ONLY in (None, "shortcuts"):
+        jobs += [("shortcuts", S_SHORTCUTS, 1.5, v) for v in ("", "full", "wide", "deep")]
     print(f"dem_sweep_speeds: {len(jobs)} passes, cache {CACHE}", flush=True)
     rows = []
-    for study, s, v in jobs:
-        print(f"{time.strftime('%H:%M:%S')} {study}: s = {s:g}, {v:g} m/s", flush=True)
-        row = dict(one_pass(s, v), study=study)
+    for study, s, v, *variant in jobs:
+        print(f"{time.strftime('%H:%M:%S')} {study}: s = {s:g}, {v:g} m/s {''.join(variant)}",
+              flush=True)
+        row = dict(one_pass(s, v, *variant), study=study)
+        window, width, _ = VARIANTS[variant[0] if variant else ""]
+        row.setdefault("variant", variant[0] if variant and variant[0] else "window")
+        row.setdefault("window", "" if window is None else f"{window[0]:g}/{window[1]:g}")
+        row.setdefault("width", width)
         tr, cnsp, _ = SEED[v]
         row.update(seed_tr=tr, seed_cnsp=cnsp, draft_vs_seed=row["draft"] / tr - 1,
                    cnsp_x_s2_vs_seed=row["cnsp_x_s2"] / cnsp - 1)
         rows.append(row)
-    rows.sort(key=lambda r: (r["study"], -r["s"], r["speed"]))
+    rows.sort(key=lambda r: (r["study"], -r["s"], r["speed"], r.get("variant", "")))
     path = os.path.join(OUT_DIR, "dem_sweep.csv")
     with open(path, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=COLUMNS, extrasaction="ignore")

@@ -665,8 +665,8 @@ class SoilSource:
         self.copy_lap[src] = lap
         if self.h_count == 0 or len(ids) == 0:
             return 0
-        new = set(int(i) for i in ids)
         slots = {}  # row's particle id -> [(partner id or -1 - wall, source entry, sign)]
+        pairs = {}  # (lower id, higher id) -> (source entry, sign giving the lower id's view)
         for k in range(len(ids)):
             own = int(ids[k])
             slots.setdefault(own, [])
@@ -679,17 +679,21 @@ class SoilSource:
                 if self.h_partner[q] < 0:
                     slots[own].append((int(self.h_partner[q]), q, 1.0))
                     continue
+                # once per pair: when a take wraps, a source sphere copied twice keeps only its
+                # latest copy's lap, so a pair may be seen from one of its ends only
                 other = int(self.copy_id[self.h_partner[q]])
-                if other > own:    # on this row, as seen from this copy
-                    slots[own].append((other, q, 1.0))
-                elif other not in new:  # an earlier copy's row, turned round
-                    slots.setdefault(other, []).append((own, q, -1.0))
-                # else: both new, the lower id's turn writes it
+                key = (own, other) if own < other else (other, own)
+                if key not in pairs:
+                    pairs[key] = (q, 1.0 if own < other else -1.0)
+        for (lo, hi), (q, sign) in pairs.items():  # an earlier copy's row when it is the lower
+            slots.setdefault(lo, []).append((hi, q, sign))
         name = self.history_field
         p_ids = np.asarray(scene.particles.array("ids"))
         order = np.argsort(p_ids, kind="stable")
         keys = np.fromiter(slots, dtype=np.int64, count=len(slots))
-        index = order[np.searchsorted(p_ids[order], keys)]
+        pos = np.minimum(np.searchsorted(p_ids[order], keys), len(order) - 1)
+        present = p_ids[order][pos] == keys  # a copy already removed has no row
+        keys, index = keys[present], order[pos[present]]
         have = scene.field_info(name)["ncomp"] if name in scene.fields else 0
         old = np.asarray(scene.field(name)) if have else None
         used = {}
