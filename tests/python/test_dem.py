@@ -432,3 +432,39 @@ def test_static_angle_reduced():
     assert a.count == a.fill_count  # nothing left the domain
     assert a.angle == pytest.approx(35.69, abs=7.0)
     assert np.all(np.isfinite(a.views))
+
+
+@needs_dem
+def test_a_sphere_with_twelve_neighbours_is_handed_its_springs_once_each(tmp_path):
+    # An FCC cluster: a sphere touching 12 others, which touch 4 of each other (36 contacts).
+    # The centre is added last, so its 12 pairs lie on its neighbours' rows (the lower ids), as
+    # the effect writes them; handing them over from the centre's side alone would need a row
+    # of 2 + 7 x 12 = 86 components, above a field's 64 (tool_pass stopped with 'ncomp = 65'
+    # on a 2 x coarse sweep bin before hand_over put each pair on its lower id's row).
+    r, c = 0.0015, np.array([0.01, 0.01, 0.01])
+    dirs = [(a, b, 0) for a in (1, -1) for b in (1, -1)] + \
+        [(a, 0, b) for a in (1, -1) for b in (1, -1)] + [(0, a, b) for a in (1, -1) for b in (1, -1)]
+    x = np.vstack([c + 2 * r * (1 - 1e-4) * np.array(d) / math.sqrt(2) for d in dirs] + [c])
+    path = tmp_path / "cluster.h5"
+    with pywear.Scene() as s:
+        s.add_effect("dem", "dem", gravity_z=0.0, duration=1e-6, history_field="contact_history")
+        s.particles.add(x, r, 0, 2550.0)
+        s.setup()
+        s.run(1)
+        saved = np.array(s.field("contact_history"))
+        s.text = ("[soil_bin]\nsoil = \"seed001_soil\"\nsize = [0.02, 0.02, 0.02]\nseed = 1\n"
+                  "bed_height = 0.02\nparticle_density = 2550.0\n")
+        s.save(str(path))
+    assert saved[:, 1].sum() == 36 and saved[-1, 1] == 0  # all on the neighbours' rows
+    src = dem.SoilSource(path, margin=0)
+    xs, rs, _ = src.take(0.02)  # the cluster in x order: new ids, the centre no longer last
+    with pywear.Scene() as s:
+        s.add_effect("dem", "dem", gravity_z=0.0, duration=1e-6, history_field="contact_history")
+        assert dem._add_without_overlap(s, xs, rs, 2550.0, -1.0, src) == 0
+        rows = np.array(s.field("contact_history"))
+        # every contact handed once (the exact count: a pair written twice or lost fails)
+        assert src.handed == 36 and src.cut == 0 and rows[:, 1].sum() == 36
+        assert rows.shape[1] <= 64
+        s.setup()
+        s.run(1)  # the effect takes them: its own export holds the same 36
+        assert np.array(s.field("contact_history"))[:, 1].sum() == 36
