@@ -76,8 +76,8 @@ def _legend(x, y, rows):
 
 
 def _shortcut_panel(ax, rows):
-    """Draft and CNSP x s^2 of each shortcut variant relative to the window pass (same s)."""
-    parts = ax.frame("shortcuts at s = 3, 1.5 m/s: variant / window - 1", "", "relative (%)")
+    """What each shortcut changes: the window pass over the variant that undoes it, - 1."""
+    parts = ax.frame("shortcuts, s = 3, 1.5 m/s: window / variant - 1", "", "relative (%)")
     base = {r["s"]: r for r in rows if r["study"] == "shortcuts" and r["variant"] == "window"}
     var = [r for r in rows if r["study"] == "shortcuts" and r["variant"] != "window"
            and r["s"] in base]
@@ -85,8 +85,8 @@ def _shortcut_panel(ax, rows):
         b = base[r["s"]]
         for j, (col, err, c) in enumerate((("draft", "draft_err", "#1f77b4"),
                                             ("cnsp", "cnsp_err", "#2ca02c"))):
-            v = 100 * (r[col] / b[col] - 1)
-            e = 100 * abs(r[col] / b[col]) * ((r[err] / r[col]) ** 2
+            v = 100 * (b[col] / r[col] - 1)
+            e = 100 * abs(b[col] / r[col]) * ((r[err] / r[col]) ** 2
                                               + (b[err] / b[col]) ** 2) ** 0.5
             x = ax.X(k + 0.85 + 0.3 * j)
             parts.append(svg_plot.errorbar(x, ax.Y(max(ax.y0, v - 2 * e)),
@@ -133,7 +133,7 @@ def plot(rows, path, cache=None):
     if series:
         xs = np.concatenate([q[2] for q in series])
         ds = np.concatenate([q[3] for q in series])
-        a3 = svg_plot.Axes(0, h, 2 * w, h, 58, (0.0, float(xs.max())),
+        a3 = svg_plot.Axes(0, h, 2 * w, h, 58, (float(xs.min()), float(xs.max())),
                            (min(0.0, float(ds.min())), float(ds.max())))
         parts += a3.frame("draft along the travel (one outer step a point; test zone "
                           "between the dashed lines)", "leading edge x (m)", "draft (N)")

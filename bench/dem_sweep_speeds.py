@@ -97,15 +97,18 @@ def sweep_tool():
 
 # The shortcuts measured one at a time at s = 3 and 1.5 m/s (--only shortcuts): the window
 # against the full bin, and the bin 150 mm wider (125 mm beside each tip) or 30 mm deeper
-# (the seed's 90 mm below the sweep).  name: (window, bin width m, bed depth asked m)
-VARIANTS = {"": (WINDOW, WIDTH, BED), "full": (None, WIDTH, BED),
-            "wide": (WINDOW, WIDTH + 0.15, BED), "deep": (WINDOW, WIDTH, BED + 0.03)}
+# (the seed's 90 mm below the sweep); and the finest s's 1.5 m/s pass on a second source bin
+# (--only bins).  name: (window, bin width m, bed depth asked m, the bin's insertion seed)
+VARIANTS = {"": (WINDOW, WIDTH, BED, SEED_NO), "full": (None, WIDTH, BED, SEED_NO),
+            "wide": (WINDOW, WIDTH + 0.15, BED, SEED_NO),
+            "deep": (WINDOW, WIDTH, BED + 0.03, SEED_NO),
+            "seed22": (WINDOW, WIDTH, BED, 22)}
 S_SHORTCUTS = 3.0 if not QUICK else 3.0
 
 
-def source_bin(s, width=WIDTH, bed=BED):
+def source_bin(s, width=WIDTH, bed=BED, seed=SEED_NO):
     """The settled bin of soil scaled by s, built once (cached with its measurements)."""
-    name = f"bin_s{s:g}_seed{SEED_NO}" + ("" if (width, bed) == (WIDTH, BED) else
+    name = f"bin_s{s:g}_seed{seed}" + ("" if (width, bed) == (WIDTH, BED) else
                                            f"_w{width:g}_d{bed:g}")
     path, meta_path = os.path.join(CACHE, name + ".h5"), os.path.join(CACHE, name + ".json")
     if not os.path.exists(meta_path):
@@ -118,7 +121,7 @@ def source_bin(s, width=WIDTH, bed=BED):
         # bench/dem_accuracy.py): then 0.2
         for fill in (0.25, 0.2):
             try:
-                b = dem.soil_bin((SRC_LX, width, bed), seed=SEED_NO, radius=R0 * s, path=path,
+                b = dem.soil_bin((SRC_LX, width, bed), seed=seed, radius=R0 * s, path=path,
                                  insert_fraction=fill, time_step_fraction=0.3,
                                  ke_per_particle=1e-10 * s ** 3, max_time=1.0)
                 break
@@ -142,12 +145,12 @@ def source_bin(s, width=WIDTH, bed=BED):
 def one_pass(s, speed, variant=""):
     """One pass (cached: a JSON of the results and an .npz of the series)."""
     key = f"s{s:g}_v{speed:g}" + (f"_{variant}" if variant else "")
-    window, width, bed = VARIANTS[variant]
+    window, width, bed, seed = VARIANTS[variant]
     res_path = os.path.join(CACHE, f"pass_{key}.json")
     if os.path.exists(res_path):
         with open(res_path) as f:
             return json.load(f)
-    path, meta = source_bin(s, width, bed)
+    path, meta = source_bin(s, width, bed, seed)
     nodes, tris = sweep_tool()
     load0 = os.getloadavg()[0]
     c0, w0 = time.process_time(), time.perf_counter()
@@ -159,7 +162,7 @@ def one_pass(s, speed, variant=""):
     d, de, drho = dem_accuracy_pass.mean_err(r.draft_series[test])
     v, ve, _ = dem_accuracy_pass.mean_err(r.vertical_series[test])
     c, ce, _ = dem_accuracy_pass.mean_err(r.contacts_series[test])
-    row = dict(key=key, s=s, speed=speed, variant=variant or "window",
+    row = dict(key=key, s=s, speed=speed, variant=variant or "window", bin_seed=seed,
                window="" if window is None else f"{window[0]:g}/{window[1]:g}", width=width, depth=DEPTH, radius=R0 * s, draft=d, draft_err=de,
                draft_rho=drho, vertical=v, vertical_err=ve, cnsp=c, cnsp_err=ce,
                cnsp_x_s2=c * s * s, test_rows=int(np.sum(test)),
@@ -181,7 +184,7 @@ def one_pass(s, speed, variant=""):
     return row
 
 
-COLUMNS = ["study", "variant", "window", "width", "s", "speed", "radius", "depth", "draft", "draft_err", "draft_rho",
+COLUMNS = ["study", "variant", "window", "width", "bin_seed", "s", "speed", "radius", "depth", "draft", "draft_err", "draft_rho",
            "vertical", "vertical_err", "cnsp", "cnsp_err", "cnsp_x_s2", "seed_tr", "seed_cnsp",
            "draft_vs_seed", "cnsp_x_s2_vs_seed", "test_rows", "particle_steps", "awake_steps",
            "max_particles", "inserted", "dropped", "seam_dropped", "histories", "histories_cut", "cpu_s", "wall_s", "load",
@@ -203,13 +206,15 @@ def main():
         jobs += [("speeds", S_FINE, v) for v in sorted(SPEEDS, key=lambda v: -v)]
     if ONLY in (None, "shortcuts"):
         jobs += [("shortcuts", S_SHORTCUTS, 1.5, v) for v in ("", "full", "wide", "deep")]
+    if ONLY in (None, "bins"):
+        jobs += [("bins", S_FINE, 1.5, v) for v in ("", "seed22")]
     print(f"dem_sweep_speeds: {len(jobs)} passes, cache {CACHE}", flush=True)
     rows = []
     for study, s, v, *variant in jobs:
         print(f"{time.strftime('%H:%M:%S')} {study}: s = {s:g}, {v:g} m/s {''.join(variant)}",
               flush=True)
         row = dict(one_pass(s, v, *variant), study=study)
-        window, width, _ = VARIANTS[variant[0] if variant else ""]
+        window, width, _, _ = VARIANTS[variant[0] if variant else ""]
         row.setdefault("variant", variant[0] if variant and variant[0] else "window")
         row.setdefault("window", "" if window is None else f"{window[0]:g}/{window[1]:g}")
         row.setdefault("width", width)
