@@ -9,12 +9,13 @@ not).  Each pass is pywear.dem.tool_pass with a moving window and sleeping throu
 out from a settled bin (pywear.dem.soil_bin: Table 2 soil, radius 1.5 mm x s x U(0.95, 1.05),
 particle density, stiffness, friction, restitution and Rayleigh fraction kept; docs/
 dem_accuracy.md), in a bin narrower and shallower than the seed's (docs/dem_sweep.md argues
-the sizes).  Two studies:
+the sizes).  The studies:
 
   s-study   at 1.5 m/s, s = 3 and 2 (--s 3,2,1.5 adds 1.5): do draft and CNSP x s^2 converge?
   speeds    at 1, 1.5, 2, 3 m/s at the finest s run (--s-fine, default 2)
   shortcuts at s = 3 and 1.5 m/s: the window against the full bin, a bin 150 mm wider and
             a bed 30 mm deeper, one at a time
+  bins      at the finest s and 1.5 m/s on a second source bin (insertion seed 22)
 
 Settled bins and finished passes are cached in out/dem_sweep/ (not in git): a second run only
 writes the CSV, the plot and the table; delete a pass's files there to rerun it.  Writes
@@ -23,7 +24,7 @@ docs/dem_sweep.csv and docs/dem_sweep.svg (--quick: a tiny version, a 0.4 x scal
 
 usage (repository root; a build with the dem plugin, see docs/dem.md):
     PYTHONPATH=build WEAR_DATA_PATH=data WEAR_PLUGIN_PATH=build/plugins/dem \
-        nice -n 5 python3 bench/dem_sweep_speeds.py [--quick] [--only s-study|speeds|shortcuts]
+        nice -n 5 python3 bench/dem_sweep_speeds.py [--quick] [--only s-study|speeds|shortcuts|bins]
         [--s 3,2] [--s-fine 2] [--plot]
 --plot only redraws the SVG and reprints the table from the CSV.
 """
