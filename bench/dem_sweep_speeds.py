@@ -84,7 +84,10 @@ else:
     S_STUDY = [float(v) for v in arg("--s", "3,2").split(",")]
     S_FINE = float(arg("--s-fine", "2"))
     SPEEDS = [1.0, 1.5, 2.0, 3.0]
-DURATION = 1e-3      # s, outer step (tool_pass's default; docs/dem.md: 2.5 ms biased sleeping)
+# s, outer step: tool_pass's default when these passes ran (main has since moved it to 0.5 ms:
+# at sleep 2 x depth 1 ms lowered the plate's CNSP and draft, docs/dem.md); here the sleepers
+# are only the window's front, 65 mm and more ahead of the nose (docs/dem_sweep.md)
+DURATION = 1e-3
 
 
 def sweep_tool():
