@@ -11,29 +11,12 @@
 #include <time.h>
 
 #include "../check.h"
+#include "../test_ctx.h"
 #include "wear/wear.h"
 
 #define PI 3.14159265358979323846
 
-static inline void test_log_fn(void *user, int level, const char *message) {
-  (void)user;
-  if (getenv("GEOMETRY_TEST_VERBOSE"))
-    fprintf(stderr, "[log %d] %s\n", level, message);
-}
-
-static inline WearCtx *test_ctx(void) {
-  WearCtx *ctx = NULL;
-  if (wear_ctx_create(&ctx) != WEAR_OK)
-    return NULL;
-  wear_ctx_set_log(ctx, test_log_fn, NULL, WEAR_LOG_DEBUG);
-  return ctx;
-}
-
-static inline double test_now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
+static inline WearCtx *test_ctx(void) { return test_ctx_logging("GEOMETRY_TEST_VERBOSE", INT_MAX); }
 
 /* A scene with one effect 'geo' of plugin geometry; *eff receives it. */
 static inline WearScene *test_scene(WearCtx *ctx, const char *shape, WearEffect **eff) {

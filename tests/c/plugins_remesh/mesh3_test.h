@@ -27,4 +27,24 @@ static double det6(const double *x, const int64_t *v) {
   return u[0] * (w[1] * z[2] - w[2] * z[1]) - u[1] * (w[0] * z[2] - w[2] * z[0]) +
          u[2] * (w[0] * z[1] - w[1] * z[0]);
 }
+
+/* The unit cube, 12 outward triangles. */
+static double cube_xyz[8 * 3];
+static int64_t cube_tris[12 * 3];
+static inline RemeshSurf cube(void) {
+  static const int64_t quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                                      {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (int k = 0; k < 8; k++) {
+    cube_xyz[3 * k] = (k & 1) ? 1 : 0;
+    cube_xyz[3 * k + 1] = (k & 2) ? 1 : 0;
+    cube_xyz[3 * k + 2] = (k & 4) ? 1 : 0;
+  }
+  for (int f = 0; f < 6; f++) {
+    const int64_t *q = quads[f];
+    int64_t t[6] = {q[0], q[1], q[2], q[0], q[2], q[3]};
+    memcpy(cube_tris + 6 * f, t, sizeof t);
+  }
+  RemeshSurf s = {8, 12, cube_xyz, cube_tris, NULL};
+  return s;
+}
 #endif
