@@ -81,6 +81,31 @@ static inline double *dem_arr(WearScene *s, int which) {
   return wear_particles_array(wear_scene_particles(s), which);
 }
 
+/* n^3 spheres of radius R x U(0.95, 1.05) and density rho on a lattice of spacing 1.95 R (so
+ * neighbours overlap) jittered by 0.05 R, velocities U(-0.5, 0.5) m/s and spins
+ * U(-100, 100) rad/s, drawn from the 64-bit LCG *lcg (the same scene for the same seed). */
+static inline double dem_urand(uint64_t *lcg) {
+  *lcg = *lcg * 6364136223846793005ull + 1442695040888963407ull;
+  return (double)(*lcg >> 11) / 9007199254740992.0;
+}
+static inline void dem_jittered_lattice(WearScene *s, int n, double R, double rho,
+                                        uint64_t *lcg) {
+  const double h = 1.95 * R;
+  for (int i = 0; i < n; i++)
+    for (int j = 0; j < n; j++)
+      for (int k = 0; k < n; k++) {
+        double r = R * (0.95 + 0.1 * dem_urand(lcg));
+        double x = i * h + 0.05 * R * dem_urand(lcg), y = j * h + 0.05 * R * dem_urand(lcg);
+        double z = k * h + 0.05 * R * dem_urand(lcg);
+        double vx = dem_urand(lcg) - 0.5, vy = dem_urand(lcg) - 0.5;
+        dem_add(s, x, y, z, r, rho, vx, vy, dem_urand(lcg) - 0.5);
+        double *om = dem_arr(s, WEAR_P_OMEGA);
+        int64_t q = wear_particles_count(wear_scene_particles(s)) - 1;
+        for (int c = 0; c < 3; c++)
+          om[3 * q + c] = 200 * (dem_urand(lcg) - 0.5);
+      }
+}
+
 /* Last row's value of column 'col' (prefix match on "name[") of series 'dem'. */
 static inline double dem_series_last(WearScene *s, const char *col) {
   int64_t nrows;

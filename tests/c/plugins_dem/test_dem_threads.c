@@ -15,16 +15,10 @@
 
 static const double G = 1e8, NU = 0.3, RHO = 2550, R = 1.5e-3;
 
-static uint64_t lcg;
-static double urand(void) {
-  lcg = lcg * 6364136223846793005ull + 1442695040888963407ull;
-  return (double)(lcg >> 11) / 9007199254740992.0;
-}
-
 /* n^3 spheres on a jittered lattice (touching neighbours), random velocities and spins; the
  * same scene for every call. */
 static WearScene *box(WearCtx *ctx, int n, int threads, int walls, WearEffect **eff) {
-  lcg = 12345;
+  uint64_t lcg = 12345;
   WearScene *s = dem_scene(ctx, G, NU, 0.5, 0.5, 0.3, eff);
   if (walls) { /* three planes touching the first layer of each direction (~3 % overlap) */
     char spec[256];
@@ -35,18 +29,7 @@ static WearScene *box(WearCtx *ctx, int n, int threads, int walls, WearEffect **
   wear_effect_set_real(*eff, "gravity_z", 0);
   wear_effect_set_string(*eff, "rolling", "epsd");
   CHECK_OK(ctx, wear_effect_set_int(*eff, "threads", threads));
-  const double h = 1.95 * R;
-  for (int i = 0; i < n; i++)
-    for (int j = 0; j < n; j++)
-      for (int k = 0; k < n; k++) {
-        double r = R * (0.95 + 0.1 * urand());
-        dem_add(s, i * h + 0.05 * R * urand(), j * h + 0.05 * R * urand(),
-                k * h + 0.05 * R * urand(), r, RHO, urand() - 0.5, urand() - 0.5, urand() - 0.5);
-        double *w = dem_arr(s, WEAR_P_OMEGA);
-        int64_t q = wear_particles_count(wear_scene_particles(s)) - 1;
-        for (int c = 0; c < 3; c++)
-          w[3 * q + c] = 200 * (urand() - 0.5);
-      }
+  dem_jittered_lattice(s, n, R, RHO, &lcg);
   return s;
 }
 

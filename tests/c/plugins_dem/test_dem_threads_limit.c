@@ -13,16 +13,10 @@
 
 static const double G = 1e8, NU = 0.3, RHO = 2550, R = 1.5e-3;
 
-static uint64_t lcg;
-static double urand(void) {
-  lcg = lcg * 6364136223846793005ull + 1442695040888963407ull;
-  return (double)(lcg >> 11) / 9007199254740992.0;
-}
-
 /* n^3 spheres on a jittered lattice (neighbours overlapping by ~2.5 %), random velocities and
  * spins, three walls touching the first layers; the same scene for every call. */
 static WearScene *box(WearCtx *ctx, int n, int threads) {
-  lcg = 2468;
+  uint64_t lcg = 2468;
   WearEffect *eff;
   WearScene *s = dem_scene(ctx, G, NU, 0.5, 0.5, 0.3, &eff);
   char spec[256];
@@ -33,18 +27,7 @@ static WearScene *box(WearCtx *ctx, int n, int threads) {
   CHECK_OK(ctx, wear_effect_set_int(eff, "threads", threads));
   wear_effect_set_real(eff, "duration", 400 * 3e-7); /* 400 steps: 3e-7 s is below 15 % of
                                                       * the Rayleigh step (3.3e-6 s) */
-  const double h = 1.95 * R;
-  for (int i = 0; i < n; i++)
-    for (int j = 0; j < n; j++)
-      for (int k = 0; k < n; k++) {
-        double r = R * (0.95 + 0.1 * urand());
-        dem_add(s, i * h + 0.05 * R * urand(), j * h + 0.05 * R * urand(),
-                k * h + 0.05 * R * urand(), r, RHO, urand() - 0.5, urand() - 0.5, urand() - 0.5);
-        double *om = dem_arr(s, WEAR_P_OMEGA);
-        int64_t q = wear_particles_count(wear_scene_particles(s)) - 1;
-        for (int c = 0; c < 3; c++)
-          om[3 * q + c] = 200 * (urand() - 0.5);
-      }
+  dem_jittered_lattice(s, n, R, RHO, &lcg);
   return s;
 }
 
