@@ -23,7 +23,8 @@ from .errors import ArgumentError, RangeError
 __all__ = ["rayleigh_timestep", "soil_particle", "insert_spheres", "solid_fraction",
            "bed_height", "SoilBin", "soil_bin", "soil_bin_recipe", "box_walls", "settle",
            "SoilSource", "plate",
-           "Zones", "ToolPass", "tool_pass", "pipe", "pile_angle", "StaticAngle",
+           "Zones", "ToolPass", "tool_pass", "triangle_areas", "archard_wear", "ArchardWear",
+           "WEAR_CONSTANT_SEED001", "pipe", "pile_angle", "StaticAngle",
            "static_angle"]
 
 
@@ -808,10 +809,27 @@ class ToolPass:
     the particles awake, the ones the force loop works on), inserted, removed and dropped
     (overlapping the soil already there) counts, seam_dropped (left out where the source
     wraps), histories (contact histories handed to the laid-out copies, SoilSource.hand_over),
-    final_particles, and wall time (s)."""
+    final_particles, and wall time (s).
+
+    The tool's wear input over the test zone only (the dem effect's accumulators read after
+    the outer step before the test zone's first row and after its last, the difference), one
+    entry per tool triangle: tri_slip_force (N m, sum of F_n |v_t| dt), tri_slip (m, sum of
+    |v_t| dt over the contacts), tri_impulse (N s, sum of F_n dt), tri_contacts (contacts
+    begun), tri_area (m^2); test_duration (s) and test_travel (m) that they cover; and per
+    outer step (all rows, the whole tool) slip_force_series (N m) and normal_force_series (N:
+    the normal impulse over the step's duration, the sum of |F_n| of the contacts).  Archard
+    with wear_constant W (m^2/N, ``archard_wear``): wear_depth (m per triangle, W
+    tri_slip_force / tri_area), aw (m, the area-weighted mean depth over the tool, seed 001's
+    "AW"), aw_per_metre (m of depth per m of travel), wear_rate (N: sum of F_n slip per metre
+    of travel) and wear_volume_rate (m^3 of steel per m of travel)."""
 
     def __init__(self, **kw):
         self.__dict__.update(kw)
+
+    def archard(self, wear_constant):
+        """``archard_wear`` of this pass's test zone with another wear constant (m^2/N)."""
+        return archard_wear(self.tri_slip_force, self.tri_area, wear_constant,
+                            self.test_travel)
 
     def __repr__(self):
         return (f"<ToolPass draft {self.draft:.3f} +- {self.draft_err:.3f} N, CNSP "
@@ -819,9 +837,84 @@ class ToolPass:
                 f"particle-steps ({self.awake_steps:.3g} awake), max {self.max_particles} particles>")
 
 
+# The wear constant's allowed range: W = K / H with Archard's coefficient K <= 1 (a probability
+# per asperity contact) and a hardness H >= 1 MPa (softer than any tool material), so W <= 1e-6
+WEAR_CONSTANT_MAX = 1e-6  # m^2/N
+# seed 001's wear factor for NM360 steel (§2.2.2)
+WEAR_CONSTANT_SEED001 = 0.8e-12  # m^2/N
+# the dem effect's accumulators on the tool (per triangle), in the order of ToolPass's tri_*
+_TOOL_FIELDS = ("contact_force_slip", "slip_distance", "normal_impulse", "contact_count")
+
+
+def _wear_constant(where, value):
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)) \
+            or not math.isfinite(value) or not 0 < value <= WEAR_CONSTANT_MAX:
+        raise RangeError(f"{where}: wear_constant = {value!r} m^2/N: must be in (0, "
+                         f"{WEAR_CONSTANT_MAX:g}] m^2/N (W = K / H: K <= 1, H >= 1 MPa; seed "
+                         f"001's NM360 steel: {WEAR_CONSTANT_SEED001:g} m^2/N)")
+    return float(value)
+
+
+def triangle_areas(nodes, tris):
+    """Area of each triangle (m^2) of a surface (nodes m, tris indices)."""
+    nodes = np.asarray(nodes, dtype=float)
+    tris = np.asarray(tris, dtype=np.int64)
+    a, b, c = nodes[tris[:, 0]], nodes[tris[:, 1]], nodes[tris[:, 2]]
+    return 0.5 * np.linalg.norm(np.cross(b - a, c - a), axis=1)
+
+
+class ArchardWear:
+    """Result of ``archard_wear``: depth (m per triangle), aw (m, area-weighted mean depth),
+    depth_max (m), volume (m^3), wear_constant (m^2/N), travel (m), aw_per_metre (m/m),
+    wear_rate (N = N m / m: sum of F_n slip per metre of travel), volume_rate (m^3/m)."""
+
+    def __init__(self, **kw):
+        self.__dict__.update(kw)
+
+    def __repr__(self):
+        return (f"<ArchardWear AW {1e3 * self.aw:.4g} mm over {self.travel:g} m "
+                f"(W {self.wear_constant:g} m^2/N), max {1e3 * self.depth_max:.4g} mm>")
+
+
+def archard_wear(slip_force, area, wear_constant=WEAR_CONSTANT_SEED001, travel=None):
+    """Archard's law as EDEM applies it (PHYSICS.md §2): the volume worn off a triangle is
+    W sum(F_n slip) and its depth that volume over the triangle's area.
+
+    slip_force: sum of F_n x slip distance per triangle (N m); area: per triangle (m^2, > 0);
+    wear_constant W (m^2/N, in (0, 1e-6]); travel: the tool's travel the sums cover (m, > 0)
+    for the rates per metre (None: those are left out, None).  The area-weighted mean depth
+    (seed 001's AW) is W sum(F_n slip) / sum(area).  Returns an ArchardWear."""
+    where = "archard_wear"
+    w = _wear_constant(where, wear_constant)
+    fs = np.asarray(slip_force, dtype=float)
+    area = np.asarray(area, dtype=float)
+    if fs.ndim != 1 or area.shape != fs.shape:
+        raise ArgumentError(f"{where}: slip_force (shape {fs.shape}) and area (shape "
+                            f"{area.shape}) need one value per triangle each")
+    if not np.all(np.isfinite(fs)) or np.any(fs < 0):
+        k = int(np.flatnonzero(~np.isfinite(fs) | (fs < 0))[0])
+        raise RangeError(f"{where}: slip_force[{k}] = {float(fs[k])!r} N m: must be a finite number "
+                         f">= 0 N m")
+    if not np.all(np.isfinite(area)) or np.any(area <= 0):
+        k = int(np.flatnonzero(~np.isfinite(area) | (area <= 0))[0])
+        raise RangeError(f"{where}: area[{k}] = {float(area[k])!r} m^2: every triangle needs a finite "
+                         f"area > 0 m^2 (its depth is the worn volume over its area)")
+    if travel is not None:
+        travel = _positive(where, "travel", travel, "m")
+    depth = w * fs / area
+    total = float(fs.sum())
+    aw = w * total / float(area.sum())
+    per_m = (lambda v: None) if travel is None else (lambda v: v / travel)
+    return ArchardWear(depth=depth, aw=aw, depth_max=float(depth.max()) if len(depth) else 0.0,
+                       volume=w * total, wear_constant=w, travel=travel,
+                       aw_per_metre=per_m(aw), wear_rate=per_m(total),
+                       volume_rate=per_m(w * total))
+
+
+
 def tool_pass(source, tool, speed, depth, travel, zones=None, window=None, duration=5e-4,
               start=None, time_step_fraction=0.15, wall_material="65Mn",
-              **dem_params):
+              wear_constant=WEAR_CONSTANT_SEED001, **dem_params):
     """Drive ``tool`` = (nodes, tris) (tool-local: leading edge at x = 0, bottom at z = 0,
     centred on y = 0, e.g. ``plate``) in +x at ``speed`` (m/s), its bottom ``depth`` (m) below
     the bed top, through soil from ``source`` (a SoilSource or a bin path), for ``travel`` m.
@@ -840,7 +933,12 @@ def tool_pass(source, tool, speed, depth, travel, zones=None, window=None, durat
     with 1 ms it lowered CNSP and the draft at 2 depths (-14 %, -19 % at 120 mm on seed 13),
     with 0.5 ms it did not (+3 %, +3 %) at the same CPU time (docs/dem.md).  Keyword
     arguments go to the dem effect (sleep_distance, rolling, ...).
-    zones: a Zones (default: thirds of the travel), on the tool's leading-edge x.
+    zones: a Zones (default: thirds of the travel), on the tool's leading-edge x; at least
+    one outer step's midpoint must fall in its test zone.
+    wear_constant: Archard's W (m^2/N, default seed 001's 0.8e-12 for NM360) for the wear depth
+    of the test zone (``archard_wear``; ToolPass.archard gives it for another W).  The tool's
+    accumulators run over the whole pass (``accumulate`` defaults to true here); with
+    accumulate=False the per-step values are summed over the test zone instead.
     Returns a ToolPass."""
     import time as _time
     from .scene import Scene
@@ -853,11 +951,25 @@ def tool_pass(source, tool, speed, depth, travel, zones=None, window=None, durat
         raise RangeError(f"{where}: depth = {depth:g} m: must be below the bed height "
                          f"{src.bed_height:g} m")
     nodes, tris = (np.asarray(t) for t in tool)
+    wear_constant = _wear_constant(where, wear_constant)
+    tri_area = triangle_areas(nodes, tris)
+    if not np.all(tri_area > 0):
+        k = int(np.flatnonzero(~(tri_area > 0))[0])
+        raise RangeError(f"{where}: tool triangle {k} has area {float(tri_area[k])!r} m^2: every "
+                         f"triangle needs an area > 0 m^2 (its wear depth is the worn volume "
+                         f"over its area)")
     # leading edge at t = 0: just before the soil, which starts at x = 0
     start = -2 * float(src.r.max()) if start is None else float(start)
     back = float(-nodes[:, 0].min())
     lx_full = start + travel + 2 * depth + 4 * float(src.r.max())
     zones = zones or Zones(start + travel / 3, start + 2 * travel / 3)
+    nsteps = int(math.ceil(travel / speed / duration))
+    # each row's leading edge at the middle of its outer step (as below, from the nominal times)
+    if not np.any(zones.of(start + speed * duration * (np.arange(nsteps) + 0.5)) == 1):
+        raise RangeError(f"{where}: zones: the test zone [{zones.stable_end:g}, "
+                         f"{zones.test_end:g}) m holds no outer step of the travel from "
+                         f"{start:g} m to {start + speed * duration * nsteps:g} m (steps of "
+                         f"{speed * duration:g} m): widen it or move it onto the travel")
     lx, ly = lx_full, src.size[1]
     if window is None:
         walls = box_walls(lx, ly, ends=True)
@@ -888,6 +1000,8 @@ def tool_pass(source, tool, speed, depth, travel, zones=None, window=None, durat
                              f"is held")
     scene = Scene()
     dem_params.setdefault("history_field", src.history_field)  # the copies' springs come in it
+    # the tool's accumulators over the whole pass: the test zone's is a difference of two reads
+    accumulated = bool(dem_params.setdefault("accumulate", True))
     scene.add_effect("dem", "dem", materials=src.soil, wall_material=wall_material, walls=walls,
                      duration=duration, time_step_fraction=time_step_fraction,
                      tool="tool", **dem_params)
@@ -904,13 +1018,35 @@ def tool_pass(source, tool, speed, depth, travel, zones=None, window=None, durat
     dropped += _add_without_overlap(scene, xs, rs, src.particle_density, -1.0, src)
     inserted += len(rs)
     scene.setup()
-    nsteps = int(math.ceil(travel / speed / duration))
     pstep = awake = 0.0
     maxp = len(scene.particles)
+    ntri = len(tri_area)
+    before = np.zeros((len(_TOOL_FIELDS), ntri))  # accumulated before the test zone's first row
+    test_sum = np.zeros((len(_TOOL_FIELDS), ntri))  # the test zone's (accumulated: its end)
+    t_before = t_after = None  # s: the test zone's start and end
+    prev = np.zeros((len(_TOOL_FIELDS), ntri))
+    slip_force_rows, impulse_rows = [], []  # the whole tool's, per outer step
     t0 = _time.perf_counter()
     for k in range(nsteps):
         scene.run(1)
         row = scene.series("dem")
+        t_now = float(row["time"][-1])
+        now = np.array([np.asarray(scene.field(f), dtype=float).reshape(ntri)
+                        for f in _TOOL_FIELDS])
+        step = now - prev if accumulated else now
+        slip_force_rows.append(float(step[0].sum()))
+        impulse_rows.append(float(step[2].sum()))
+        prev = now
+        if zones.of(x_tool0 + speed * (t_now - 0.5 * duration)) == 1:
+            if t_before is None:
+                t_before = float(row["time"][-2]) if len(row["time"]) > 1 else 0.0
+            if accumulated:
+                test_sum = now
+            else:
+                test_sum += now
+            t_after = t_now
+        elif accumulated and t_before is None:
+            before = now
         nsub = duration / float(row["substep"][-1])
         pstep += float(row["particles"][-1]) * nsub
         awake += (float(row["particles"][-1]) - float(row["sleeping"][-1])) * nsub
@@ -950,6 +1086,12 @@ def tool_pass(source, tool, speed, depth, travel, zones=None, window=None, durat
     d, de = mean_err(draft)
     c, ce = mean_err(cont)
     vz, vze = mean_err(vert)
+    if t_before is None:  # the nominal check above passed; the rounded times did not
+        raise RangeError(f"{where}: zones: no outer step of the pass fell in the test zone "
+                         f"[{zones.stable_end:g}, {zones.test_end:g}) m: widen it")
+    tri = test_sum - before if accumulated else test_sum
+    test_duration = t_after - t_before
+    wear = archard_wear(tri[0], tri_area, wear_constant, speed * test_duration)
     result = ToolPass(time=t, x_tool=xmid, draft_series=draft, vertical_series=vert,
                       contacts_series=cont, particles_series=np.asarray(row["particles"]),
                       zone=zone, draft=d, draft_err=de, vertical=vz, vertical_err=vze,
@@ -958,7 +1100,14 @@ def tool_pass(source, tool, speed, depth, travel, zones=None, window=None, durat
                       seam_dropped=src.dropped, histories=src.handed, histories_cut=src.cut,
                       inserted=inserted, removed=removed, dropped=dropped, wall_time=wall,
                       window=window, speed=speed, depth=depth, travel=travel,
-                      test_rows=int(np.sum(test)))
+                      test_rows=int(np.sum(test)), slip_force_series=np.array(slip_force_rows),
+                      normal_force_series=np.array(impulse_rows) / duration,
+                      tri_slip_force=tri[0], tri_slip=tri[1],
+                      tri_impulse=tri[2], tri_contacts=tri[3], tri_area=tri_area,
+                      test_duration=test_duration, test_travel=speed * test_duration,
+                      wear_constant=wear_constant, wear_depth=wear.depth, aw=wear.aw,
+                      aw_per_metre=wear.aw_per_metre, wear_rate=wear.wear_rate,
+                      wear_volume_rate=wear.volume_rate)
     scene.close()
     return result
 
