@@ -821,7 +821,8 @@ class ToolPass:
     with wear_constant W (m^2/N, ``archard_wear``): wear_depth (m per triangle, W
     tri_slip_force / tri_area), aw (m, the area-weighted mean depth over the tool, seed 001's
     "AW"), aw_per_metre (m of depth per m of travel), wear_rate (N: sum of F_n slip per metre
-    of travel) and wear_volume_rate (m^3 of steel per m of travel)."""
+    of travel) and wear_volume_rate (m^3 of steel per m of travel); the rates are None when
+    no outer step fell in the test zone."""
 
     def __init__(self, **kw):
         self.__dict__.update(kw)
@@ -933,8 +934,8 @@ def tool_pass(source, tool, speed, depth, travel, zones=None, window=None, durat
     with 1 ms it lowered CNSP and the draft at 2 depths (-14 %, -19 % at 120 mm on seed 13),
     with 0.5 ms it did not (+3 %, +3 %) at the same CPU time (docs/dem.md).  Keyword
     arguments go to the dem effect (sleep_distance, rolling, ...).
-    zones: a Zones (default: thirds of the travel), on the tool's leading-edge x; at least
-    one outer step's midpoint must fall in its test zone.
+    zones: a Zones (default: thirds of the travel), on the tool's leading-edge x (with no
+    outer step in its test zone the means are NaN, the sums zero and the rates None).
     wear_constant: Archard's W (m^2/N, default seed 001's 0.8e-12 for NM360) for the wear depth
     of the test zone (``archard_wear``; ToolPass.archard gives it for another W).  The tool's
     accumulators run over the whole pass (``accumulate`` defaults to true here); with
@@ -964,12 +965,6 @@ def tool_pass(source, tool, speed, depth, travel, zones=None, window=None, durat
     lx_full = start + travel + 2 * depth + 4 * float(src.r.max())
     zones = zones or Zones(start + travel / 3, start + 2 * travel / 3)
     nsteps = int(math.ceil(travel / speed / duration))
-    # each row's leading edge at the middle of its outer step (as below, from the nominal times)
-    if not np.any(zones.of(start + speed * duration * (np.arange(nsteps) + 0.5)) == 1):
-        raise RangeError(f"{where}: zones: the test zone [{zones.stable_end:g}, "
-                         f"{zones.test_end:g}) m holds no outer step of the travel from "
-                         f"{start:g} m to {start + speed * duration * nsteps:g} m (steps of "
-                         f"{speed * duration:g} m): widen it or move it onto the travel")
     lx, ly = lx_full, src.size[1]
     if window is None:
         walls = box_walls(lx, ly, ends=True)
@@ -1086,12 +1081,11 @@ def tool_pass(source, tool, speed, depth, travel, zones=None, window=None, durat
     d, de = mean_err(draft)
     c, ce = mean_err(cont)
     vz, vze = mean_err(vert)
-    if t_before is None:  # the nominal check above passed; the rounded times did not
-        raise RangeError(f"{where}: zones: no outer step of the pass fell in the test zone "
-                         f"[{zones.stable_end:g}, {zones.test_end:g}) m: widen it")
-    tri = test_sum - before if accumulated else test_sum
-    test_duration = t_after - t_before
-    wear = archard_wear(tri[0], tri_area, wear_constant, speed * test_duration)
+    tri = test_sum - before if accumulated and t_before is not None else test_sum
+    # no row in the test zone: the sums are zero over no travel, the rates per metre None
+    test_duration = 0.0 if t_before is None else t_after - t_before
+    wear = archard_wear(tri[0], tri_area, wear_constant,
+                        speed * test_duration if test_duration > 0 else None)
     result = ToolPass(time=t, x_tool=xmid, draft_series=draft, vertical_series=vert,
                       contacts_series=cont, particles_series=np.asarray(row["particles"]),
                       zone=zone, draft=d, draft_err=de, vertical=vz, vertical_err=vze,

@@ -186,7 +186,7 @@ def test_archard_wear_needs_one_area_per_triangle():
 
 
 @needs_dem
-def test_tool_pass_refuses_a_bad_wear_constant_a_degenerate_triangle_and_an_empty_test_zone(
+def test_tool_pass_refuses_a_bad_wear_constant_and_a_degenerate_triangle(
         sphere):
     path, _ = sphere
     with pytest.raises(RangeError, match=r"tool_pass: wear_constant = 0 m\^2/N: must be in"):
@@ -195,6 +195,8 @@ def test_tool_pass_refuses_a_bad_wear_constant_a_degenerate_triangle_and_an_empt
     flat = (nodes, np.array([(0, 1, 2), (0, 0, 2)]))  # a repeated node: no area
     with pytest.raises(RangeError, match=r"tool triangle 1 has area 0.0 m\^2"):
         dem.tool_pass(dem.SoilSource(path), flat, SPEED, 0.006, 0.01)
-    # a test zone beyond the travel holds no outer step: refused, not a NaN draft and wear
-    with pytest.raises(RangeError, match=r"test zone .* holds no outer step"):
-        _pass(path, (0.02, 0.03))
+    # a test zone beyond the travel holds no outer step: no wear over no travel, and no rate
+    # per metre (None, not a division by zero)
+    r = _pass(path, (0.02, 0.03))
+    assert r.test_rows == 0 and r.test_travel == 0.0 and r.aw == 0.0
+    assert r.aw_per_metre is None and r.wear_rate is None and r.wear_volume_rate is None
