@@ -164,12 +164,26 @@ def one_pass(s, speed, variant=""):
     cpu, wall = time.process_time() - c0, time.perf_counter() - w0
     test = r.zone == 1
     d, de, drho = dem_accuracy_pass.mean_err(r.draft_series[test])
+    # the wear input per outer step (the whole tool's sum of F_n x slip, N m) as a rate per
+    # metre of travel (N): its error, AR(1)-widened like the draft's, is AW's relative error
+    rate = r.slip_force_series[test] / (speed * DURATION)
+    wr, wre, wrho = dem_accuracy_pass.mean_err(rate)
+    fn, fne, _ = dem_accuracy_pass.mean_err(r.normal_force_series[test])
     v, ve, _ = dem_accuracy_pass.mean_err(r.vertical_series[test])
     c, ce, _ = dem_accuracy_pass.mean_err(r.contacts_series[test])
     row = dict(key=key, s=s, speed=speed, variant=variant or "window", bin_seed=seed,
                window="" if window is None else f"{window[0]:g}/{window[1]:g}", width=width, depth=DEPTH, radius=R0 * s, draft=d, draft_err=de,
                draft_rho=drho, vertical=v, vertical_err=ve, cnsp=c, cnsp_err=ce,
                cnsp_x_s2=c * s * s, test_rows=int(np.sum(test)),
+               # Archard over the test zone, W = seed 001's 0.8e-12 m^2/N (tool_pass)
+               aw_mm=1e3 * r.aw, aw_err_mm=1e3 * r.aw * wre / wr if wr > 0 else 0.0,
+               aw_per_m_mm=1e3 * r.aw_per_metre, wear_rate=r.wear_rate, wear_rate_err=wre,
+               wear_rho=wrho, slip_force=float(r.tri_slip_force.sum()),
+               slip=float(r.tri_slip.sum()), impulse=float(r.tri_impulse.sum()),
+               contacts_begun=float(r.tri_contacts.sum()), normal_force=fn,
+               normal_force_err=fne, tool_area=float(r.tri_area.sum()),
+               depth_max_mm=1e3 * float(r.wear_depth.max()), test_travel=r.test_travel,
+               test_duration=r.test_duration,
                particle_steps=r.particle_steps, awake_steps=r.awake_steps,
                max_particles=r.max_particles, inserted=r.inserted, dropped=r.dropped,
                seam_dropped=r.seam_dropped, histories=r.histories,
@@ -179,20 +193,56 @@ def one_pass(s, speed, variant=""):
                bin_cpu_s=meta["cpu_s"])
     np.savez(os.path.join(CACHE, f"pass_{key}.npz"), x_tool=r.x_tool, draft=r.draft_series,
              vertical=r.vertical_series, contacts=r.contacts_series,
-             particles=r.particles_series, zone=r.zone)
+             particles=r.particles_series, zone=r.zone, slip_force=r.slip_force_series,
+             normal_force=r.normal_force_series, tri_slip_force=r.tri_slip_force,
+             tri_slip=r.tri_slip, tri_impulse=r.tri_impulse, tri_contacts=r.tri_contacts,
+             tri_area=r.tri_area, wear_depth=r.wear_depth)
     with open(res_path, "w") as f:
         json.dump(row, f, indent=1)
     print(f"  {key}: draft {d:.1f} +- {de:.1f} N, CNSP {c:.0f} (x s^2 {c * s * s:.0f}), "
           f"{r.max_particles} particles max, {r.particle_steps:.3g} particle-steps "
-          f"({r.awake_steps:.3g} awake), {cpu:.0f} CPU s, {wall:.0f} s wall", flush=True)
+          f"({r.awake_steps:.3g} awake), AW {1e3 * r.aw:.3g} mm, {cpu:.0f} CPU s, "
+          f"{wall:.0f} s wall", flush=True)
     return row
 
 
-COLUMNS = ["study", "variant", "window", "width", "bin_seed", "s", "speed", "radius", "depth", "draft", "draft_err", "draft_rho",
+COLUMNS = ["study", "key", "variant", "window", "width", "bin_seed", "s", "speed", "radius", "depth", "draft", "draft_err", "draft_rho",
            "vertical", "vertical_err", "cnsp", "cnsp_err", "cnsp_x_s2", "seed_tr", "seed_cnsp",
            "draft_vs_seed", "cnsp_x_s2_vs_seed", "test_rows", "particle_steps", "awake_steps",
            "max_particles", "inserted", "dropped", "seam_dropped", "histories", "histories_cut", "cpu_s", "wall_s", "load",
-           "bin_count", "bed_height", "core_bulk_density", "bin_cpu_s"]
+           "bin_count", "bed_height", "core_bulk_density", "bin_cpu_s",
+           "aw_mm", "aw_err_mm", "seed_aw_mm", "aw_vs_seed", "aw_per_m_mm", "depth_max_mm",
+           "wear_rate", "wear_rate_err", "wear_rho", "slip_force", "slip", "impulse",
+           "contacts_begun", "normal_force", "normal_force_err", "tool_area", "test_travel",
+           "test_duration"]
+
+
+def _key(row):
+    """A pass's cache key, also for rows of a CSV written before the key column."""
+    if row.get("key"):
+        return row["key"]
+    v = row.get("variant") or "window"
+    return f"s{float(row['s']):g}_v{float(row['speed']):g}" + ("" if v == "window" else f"_{v}")
+
+
+def merged(path, rows):
+    """The rows just run, and the CSV's rows of the studies and passes not run now (so that
+    --only runs one study without dropping the others); a pass run now replaces its numbers
+    in every study that lists it."""
+    if not os.path.exists(path):
+        return rows
+    fresh = {_key(r): r for r in rows}
+    done = {(r["study"], _key(r)) for r in rows}
+    with open(path) as f:
+        for old in csv.DictReader(f):
+            if (old["study"], _key(old)) in done:
+                continue
+            k = _key(old)
+            new = dict(old, **{c: v for c, v in fresh[k].items() if c != "study"}) \
+                if k in fresh else old
+            new["key"] = k
+            rows.append(new)
+    return rows
 
 
 def main():
@@ -200,6 +250,7 @@ def main():
         rows = dem_sweep_plot.read_csv(os.path.join(OUT_DIR, "dem_sweep.csv"))
         dem_sweep_plot.plot(rows, os.path.join(OUT_DIR, "dem_sweep.svg"), CACHE)
         print(dem_sweep_plot.markdown(rows))
+        print(dem_sweep_plot.aw_markdown(rows))
         return
     os.makedirs(CACHE, exist_ok=True)
     jobs = []
@@ -222,12 +273,15 @@ def main():
         row.setdefault("variant", variant[0] if variant and variant[0] else "window")
         row.setdefault("window", "" if window is None else f"{window[0]:g}/{window[1]:g}")
         row.setdefault("width", width)
-        tr, cnsp, _ = SEED[v]
+        tr, cnsp, aw = SEED[v]
         row.update(seed_tr=tr, seed_cnsp=cnsp, draft_vs_seed=row["draft"] / tr - 1,
-                   cnsp_x_s2_vs_seed=row["cnsp_x_s2"] / cnsp - 1)
+                   cnsp_x_s2_vs_seed=row["cnsp_x_s2"] / cnsp - 1, seed_aw_mm=aw,
+                   aw_vs_seed=row["aw_mm"] / aw - 1 if "aw_mm" in row else None)
         rows.append(row)
-    rows.sort(key=lambda r: (r["study"], -r["s"], r["speed"], r.get("variant", "")))
     path = os.path.join(OUT_DIR, "dem_sweep.csv")
+    rows = merged(path, rows)
+    rows.sort(key=lambda r: (r["study"], -float(r["s"]), float(r["speed"]),
+                             r.get("variant", "")))
     with open(path, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=COLUMNS, extrasaction="ignore")
         w.writeheader()
@@ -236,6 +290,7 @@ def main():
     rows = dem_sweep_plot.read_csv(path)
     dem_sweep_plot.plot(rows, os.path.join(OUT_DIR, "dem_sweep.svg"), CACHE)
     print(dem_sweep_plot.markdown(rows))
+    print(dem_sweep_plot.aw_markdown(rows))
     print(f"wrote {path} and dem_sweep.svg")
 
 
