@@ -894,12 +894,12 @@ def archard_wear(slip_force, area, wear_constant=WEAR_CONSTANT_SEED001, travel=N
                             f"{area.shape}) need one value per triangle each")
     if not np.all(np.isfinite(fs)) or np.any(fs < 0):
         k = int(np.flatnonzero(~np.isfinite(fs) | (fs < 0))[0])
-        raise RangeError(f"{where}: slip_force[{k}] = {float(fs[k])!r} N m: must be a finite number "
-                         f">= 0 N m")
+        raise RangeError(f"{where}: slip_force[{k}] = {float(fs[k])!r} N m: must be a finite "
+                         f"number >= 0 N m")
     if not np.all(np.isfinite(area)) or np.any(area <= 0):
         k = int(np.flatnonzero(~np.isfinite(area) | (area <= 0))[0])
-        raise RangeError(f"{where}: area[{k}] = {float(area[k])!r} m^2: every triangle needs a finite "
-                         f"area > 0 m^2 (its depth is the worn volume over its area)")
+        raise RangeError(f"{where}: area[{k}] = {float(area[k])!r} m^2: every triangle needs a "
+                         f"finite area > 0 m^2 (its depth is the worn volume over its area)")
     if travel is not None:
         travel = _positive(where, "travel", travel, "m")
     depth = w * fs / area
