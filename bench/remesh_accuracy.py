@@ -207,6 +207,11 @@ def chisel_one(worn, target):
                     min_dihedral_deg=m.quality()["min_dihedral_deg"])
 
 
+def print_row(row, columns):
+    print(" ".join(f"{k}={row[k]:.4g}" if isinstance(row[k], float) else f"{k}={row[k]}"
+                   for k in columns), flush=True)
+
+
 def run_chisel(levels, repeat):
     rows = []
     for target in levels:
@@ -228,22 +233,21 @@ def run_chisel(levels, repeat):
                    cpu_s=statistics.median(r["cpu_s"] for r in runs), max_depth_m=depth,
                    repeats=repeat, failed="")
         rows.append(row)
-        print(" ".join(f"{k}={row[k]:.4g}" if isinstance(row[k], float) else f"{k}={row[k]}"
-                       for k in CHISEL_COLUMNS), flush=True)
+        print_row(row, CHISEL_COLUMNS)
     return rows
 
 
 def chisel_svg(rows, path):
     """Two log-log panels: hardness error against target_edge, CPU time against tets."""
-    W, H, M = 360, 260, 50
     panels = [("target_edge (m)", "hardness error (HV)", "target_edge_m",
                [("hardness_max_err_HV", "#c00", "max"), ("hardness_rms_err_HV", "#06c", "rms")]),
               ("tets after remesh", "remesh time (s)", "tets_out",
                [("cpu_s", "#c00", "CPU"), ("time_s", "#06c", "wall")])]
-    _panels_svg([r for r in rows if not r["failed"]], panels, path, W, H, M)
+    _panels_svg([r for r in rows if not r["failed"]], panels, path)
 
 
-def _panels_svg(rows, panels, path, W, H, M):
+def _panels_svg(rows, panels, path, W=360, H=260, M=50):
+    """Two log-log panels side by side, each W x H px with margin M."""
     out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{2 * W}" height="{H + 30}" '
            'font-family="sans-serif" font-size="11">']
     for p, (xl, yl, xk, series) in enumerate(panels):
@@ -299,20 +303,18 @@ def run(levels, repeat):
         row["transfer_per_field_s"] = (row["time_33fields_s"] - row["time_1field_s"]) / EXTRA
         row["cpu_transfer_per_field_s"] = (row["cpu_33fields_s"] - row["cpu_1field_s"]) / EXTRA
         rows.append(row)
-        print(" ".join(f"{k}={row[k]:.4g}" if isinstance(row[k], float) else f"{k}={row[k]}"
-                       for k in COLUMNS), flush=True)
+        print_row(row, COLUMNS)
     return rows
 
 
 def svg(rows, path):
     """Two log-log panels: hardness error against h, and remesh time against tets."""
-    W, H, M = 360, 260, 50
     panels = [("mean edge h (m)", "hardness error (HV)", "h_mean_m",
                [("hardness_max_err_HV", "#c00", "max"), ("hardness_rms_err_HV", "#06c", "rms"),
                 ("hardness_rms_err_interior_HV", "#090", "rms interior")]),
               ("tets after remesh", "remesh CPU time (s)", "tets_out",
                [("cpu_1field_s", "#c00", "1 field"), ("cpu_33fields_s", "#06c", "33 fields")])]
-    _panels_svg(rows, panels, path, W, H, M)
+    _panels_svg(rows, panels, path)
 
 
 def main():

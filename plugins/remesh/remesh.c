@@ -364,44 +364,34 @@ static int check_extensive_fields(WearEffect *e, WearScene *scene) {
                      wear_field_name(f));
     used += w > 0 ? (size_t)w : 0;
   }
-  for (const char *p = csv; *p;) {
-    while (*p == ' ' || *p == ',')
-      p++;
-    const char *q = p;
-    while (*q && *q != ',')
-      q++;
-    const char *end = q;
-    while (end > p && end[-1] == ' ')
-      end--;
-    if (end > p) {
-      char name[WEAR_NAME_MAX];
-      const size_t n = (size_t)(end - p);
-      if (n >= sizeof name)
-        return wear_effect_error(e, WEAR_ERR_KEY,
-                                 "extensive_fields: '%.*s' is longer than a field name (at most "
-                                 "%d characters): allowed are the per-triangle surface fields "
-                                 "of the scene (%s)", (int)n, p, WEAR_NAME_MAX - 1,
-                                 allowed[0] ? allowed : "none");
-      memcpy(name, p, n);
-      name[n] = 0;
-      WearField *f = NULL;
-      if (wear_scene_field(scene, name, &f) != WEAR_OK || !f)
-        return wear_effect_error(e, WEAR_ERR_KEY,
-                                 "extensive_fields = '%s': '%s' is not a field of the scene; "
-                                 "allowed are the per-triangle surface fields (%s)", csv, name,
-                                 allowed[0] ? allowed : "the scene has none");
-      if (wear_field_location(f) != WEAR_LOC_SURFACE)
-        return wear_effect_error(e, WEAR_ERR_KEY,
-                                 "extensive_fields = '%s': '%s' is a field on the mesh's %s, "
-                                 "not on a surface's triangles; allowed are the per-triangle "
-                                 "surface fields (%s)", csv, name,
-                                 wear_field_location(f) == WEAR_LOC_NODE      ? "nodes"
-                                 : wear_field_location(f) == WEAR_LOC_ELEMENT ? "tets"
-                                 : wear_field_location(f) == WEAR_LOC_FACE    ? "boundary faces"
-                                                                              : "particles",
-                                 allowed[0] ? allowed : "the scene has none");
-    }
-    p = q;
+  const char *p = csv, *tok;
+  size_t n;
+  while (remesh_list_next(&p, &tok, &n)) {
+    char name[WEAR_NAME_MAX];
+    if (n >= sizeof name)
+      return wear_effect_error(e, WEAR_ERR_KEY,
+                               "extensive_fields: '%.*s' is longer than a field name (at most "
+                               "%d characters): allowed are the per-triangle surface fields "
+                               "of the scene (%s)", (int)n, tok, WEAR_NAME_MAX - 1,
+                               allowed[0] ? allowed : "none");
+    memcpy(name, tok, n);
+    name[n] = 0;
+    WearField *f = NULL;
+    if (wear_scene_field(scene, name, &f) != WEAR_OK || !f)
+      return wear_effect_error(e, WEAR_ERR_KEY,
+                               "extensive_fields = '%s': '%s' is not a field of the scene; "
+                               "allowed are the per-triangle surface fields (%s)", csv, name,
+                               allowed[0] ? allowed : "the scene has none");
+    if (wear_field_location(f) != WEAR_LOC_SURFACE)
+      return wear_effect_error(e, WEAR_ERR_KEY,
+                               "extensive_fields = '%s': '%s' is a field on the mesh's %s, "
+                               "not on a surface's triangles; allowed are the per-triangle "
+                               "surface fields (%s)", csv, name,
+                               wear_field_location(f) == WEAR_LOC_NODE      ? "nodes"
+                               : wear_field_location(f) == WEAR_LOC_ELEMENT ? "tets"
+                               : wear_field_location(f) == WEAR_LOC_FACE    ? "boundary faces"
+                                                                            : "particles",
+                               allowed[0] ? allowed : "the scene has none");
   }
   return WEAR_OK;
 }

@@ -92,20 +92,12 @@ static int is_mesh_boundary(WearMesh *mesh, WearSurface *surf, char *csv, size_t
 }
 
 static int in_list(const char *name, const char *csv) {
-  size_t n = strlen(name);
-  for (const char *p = csv; p && *p;) {
-    while (*p == ' ' || *p == ',')
-      p++;
-    const char *q = p;
-    while (*q && *q != ',')
-      q++;
-    const char *end = q;
-    while (end > p && end[-1] == ' ')
-      end--;
-    if ((size_t)(end - p) == n && !strncmp(p, name, n))
+  const size_t n = strlen(name);
+  const char *tok;
+  size_t len;
+  for (const char *p = csv ? csv : ""; remesh_list_next(&p, &tok, &len);)
+    if (len == n && !strncmp(tok, name, n))
       return 1;
-    p = q;
-  }
   return 0;
 }
 

@@ -3,7 +3,29 @@
 #ifndef WEAR_REMESH_SURFACE_TRANSFER_H
 #define WEAR_REMESH_SURFACE_TRANSFER_H
 
+#include <stddef.h>
+
 #include "wear/plugin.h"
+
+/* The next name of a comma-separated list such as extensive_fields = "a, b": skips the spaces
+ * and commas before it, trims the spaces after it.  *p moves past it; 0 when the list ends. */
+static inline int remesh_list_next(const char **p, const char **name, size_t *len) {
+  const char *s = *p;
+  while (*s == ' ' || *s == ',')
+    s++;
+  if (!*s)
+    return 0;
+  const char *q = s;
+  while (*q && *q != ',')
+    q++;
+  const char *end = q;
+  while (end > s && end[-1] == ' ')
+    end--;
+  *name = s;
+  *len = (size_t)(end - s);
+  *p = q;
+  return 1;
+}
 
 typedef struct RemeshFieldSnap {
   char name[WEAR_NAME_MAX];
