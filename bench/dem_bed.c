@@ -14,7 +14,10 @@
  * y 10 mm, z 30 mm, faces split into 2 mm squares of two triangles: 1900 triangles, bottom at
  * z = 60 mm, centred on x = y = 0) pushed down at 1 m/s from the start of the warm-up, with the
  * per-triangle wear accumulators on (the dem's tool); the line then ends with the tool's
- * contacts and vertical force, mean over the timed steps and at the last step. */
+ * contacts and vertical force, mean over the timed steps and at the last step.
+ * DEM_BED_DUMP=file: the particles' positions, velocities, spins, forces and torques at the end
+ * written to file (raw doubles), so that two builds or thread counts can be compared byte for
+ * byte (cmp). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -367,6 +370,18 @@ int main(int argc, char **argv) {
   if (!wear_scene_series(s, "dem", &nrows, &ncols, &data, &cols) && nrows > 0)
     ke = data[(nrows - 1) * ncols + 9]; /* kinetic_energy[J], the 10th column */
   const double *x = wear_particles_array(p, WEAR_P_POSITION);
+  const char *dump = getenv("DEM_BED_DUMP");
+  if (dump && *dump) {
+    FILE *df = fopen(dump, "wb");
+    const int what[5] = {WEAR_P_POSITION, WEAR_P_VELOCITY, WEAR_P_OMEGA, WEAR_P_FORCE,
+                         WEAR_P_TORQUE};
+    for (int q = 0; df && q < 5; q++)
+      if (fwrite(wear_particles_array(p, what[q]), sizeof(double), (size_t)b.n * 3, df) !=
+          (size_t)b.n * 3)
+        die(ctx, "DEM_BED_DUMP: write");
+    if (!df || fclose(df))
+      die(ctx, "DEM_BED_DUMP: open/close");
+  }
   double z = coordination(b.n, x, wear_particles_array(p, WEAR_P_RADIUS));
   double load = NAN;
   FILE *la = fopen("/proc/loadavg", "r");

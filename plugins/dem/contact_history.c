@@ -117,3 +117,53 @@ void dem_hist_to_pairs(const DemHistSet *s, DemPairs *p, const int64_t *ids) {
     }
   }
 }
+
+int dem_pairs_keep(DemHistSet *keep, int32_t **start, int64_t *cap_start, const DemPairs *old,
+                   int64_t n) {
+  if (n + 1 > *cap_start) {
+    int32_t *g = realloc(*start, (size_t)(n + 1) * sizeof *g);
+    if (!g)
+      return WEAR_ERR_MEMORY;
+    *start = g;
+    *cap_start = n + 1;
+  }
+  int32_t *st = *start;
+  memset(st, 0, (size_t)(n + 1) * sizeof *st);
+  for (int64_t k = 0; k < old->n; k++) /* counting sort of the touching pairs by i */
+    if (old->touch[k])
+      st[old->i[k] + 1]++;
+  for (int64_t i = 0; i < n; i++)
+    st[i + 1] += st[i];
+  if (dem_hist_reserve(keep, st[n]))
+    return WEAR_ERR_MEMORY;
+  keep->n = st[n];
+  for (int64_t k = 0; k < old->n; k++)
+    if (old->touch[k]) {
+      DemHist *h = &keep->h[st[old->i[k]]++];
+      h->a = old->i[k];
+      h->b = old->j[k];
+      h->c = 0;
+      memcpy(h->ht, old->ht + 3 * k, sizeof h->ht);
+      memcpy(h->hr, old->hr + 3 * k, sizeof h->hr);
+    }
+  for (int64_t i = n; i > 0; i--) /* the cursors back to the starts */
+    st[i] = st[i - 1];
+  st[0] = 0;
+  return WEAR_OK;
+}
+
+void dem_pairs_carry(DemPairs *p, const DemHistSet *keep, const int32_t *start, int64_t k0,
+                     int64_t k1) {
+  for (int64_t k = k0; k < k1; k++) {
+    const int32_t i = p->i[k], j = p->j[k];
+    for (int32_t e = start[i]; e < start[i + 1]; e++) {
+      const DemHist *h = &keep->h[e];
+      if (h->b != j)
+        continue;
+      memcpy(p->ht + 3 * k, h->ht, 3 * sizeof(double));
+      memcpy(p->hr + 3 * k, h->hr, 3 * sizeof(double));
+      p->touch[k] = 1;
+      break;
+    }
+  }
+}

@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "dem.h"
+#include "phase_timers.h"
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -99,6 +100,7 @@ static void state_free(void *p) {
   DemState *s = p;
   if (!s)
     return;
+  DEM_PT_REPORT();
   free(s->pair);
   free(s->planes);
   free(s->acc.tri_impulse);
@@ -112,6 +114,7 @@ static void state_free(void *p) {
   dem_forces_free(s);
   dem_cells_free(&s->cells);
   dem_pairs_free(&s->pairs);
+  free(s->keep_start);
   dem_mesh_candidates_free(&s->mc);
   free(s->x_ref);
   dem_hist_free(&s->hist_pp);
@@ -346,7 +349,14 @@ static int dem_setup(WearEffect *e, void *state, WearScene *scene) {
 }
 
 static int rebuild(DemState *s, const DemArrays *a, const double *xb, double tb, int keep_hist) {
-  if (!keep_hist && dem_hist_from_pairs(&s->hist_pp, &s->pairs, a->id))
+  DEM_PT(DEM_PT_RB_HIST);
+  /* keep_hist: the histories by id in hist_pp (the particles changed, or a restart); else the
+   * particles are the same and the old list's histories are carried by index */
+  const int by_index = !keep_hist && s->n_ref == a->n;
+  if (by_index) {
+    if (dem_pairs_keep(&s->hist_pp, &s->keep_start, &s->cap_keep_start, &s->pairs, a->n))
+      return WEAR_ERR_MEMORY;
+  } else if (!keep_hist && dem_hist_from_pairs(&s->hist_pp, &s->pairs, a->id))
     return WEAR_ERR_MEMORY;
   if (a->n > s->cap_ref) {
     double *g = realloc(s->x_ref, (size_t)a->n * 3 * sizeof *g);
@@ -359,15 +369,22 @@ static int rebuild(DemState *s, const DemArrays *a, const double *xb, double tb,
     memmove(s->x_ref, xb, (size_t)a->n * 3 * sizeof *xb);
   s->n_ref = a->n;
   s->t_ref = tb;
+  DEM_PT(DEM_PT_RB_CELLS);
   double rmax = 0;
   for (int64_t i = 0; i < a->n; i++)
     rmax = fmax(rmax, a->r[i]);
   if (dem_cells_build(&s->cells, a->n, s->x_ref, 2 * rmax + s->skin))
     return WEAR_ERR_MEMORY;
+  DEM_PT(DEM_PT_RB_PAIRS);
   if (dem_pairs_build(&s->pairs, &s->cells, a->n, s->x_ref, a->r, a->id, s->skin))
     return WEAR_ERR_MEMORY;
-  dem_hist_to_pairs(&s->hist_pp, &s->pairs, a->id);
+  DEM_PT(DEM_PT_RB_HTOP);
+  if (by_index)
+    dem_pairs_carry(&s->pairs, &s->hist_pp, s->keep_start, 0, s->pairs.n);
+  else
+    dem_hist_to_pairs(&s->hist_pp, &s->pairs, a->id);
   s->hist_pp.n = 0;
+  DEM_PT(DEM_PT_RB_MESH);
   if (s->nsurf) {
     if (dem_surfaces_update(s, tb))
       return WEAR_ERR_ARGUMENT;
@@ -555,23 +572,31 @@ static int substeps_team(WearEffect *e, DemState *s, DemArrays *a, int64_t nsub,
       dem_forces_range(s, t, nt, a->n, &i0, &i1);
 #pragma omp single nowait
       {
+        DEM_PT(DEM_PT_SURF_NEXT);
         t_next = t0 + (double)(k + 1) * dt;
         for (int q = 0; q < s->nsurf; q++)
           if (wear_surface_positions(s->surfs[q].s, t_next, s->surfs[q].x_next) != WEAR_OK)
             rc_surf = 1;
         ds2 = surface_shift2_next(s);
       }
+      DEM_PT(DEM_PT_KICKDRIFT);
       part[8 * t] = dem_kick_drift_range(i0, i1, a->x, a->v, a->w, a->f, a->t, a->m, a->r,
                                          0.5 * dt, dt, s->x_ref);
+      DEM_PT(DEM_PT_WAIT1);
 #pragma omp barrier
+      DEM_PT_SYNC();
+      DEM_PT(DEM_PT_OTHER);
       if (rc_surf || rc_join[(k - 1) & 1]) /* the same on every thread: all leave together */
         break;
       double dp2 = 0;
       for (int q = 0; q < nt; q++)
         dp2 = fmax(dp2, part[8 * q]);
       if (rebuild_due(s, dp2, ds2)) {
+        DEM_PT(DEM_PT_WAIT_RB);
 #pragma omp single
         {
+          DEM_PT(DEM_PT_JOIN);
+          DEM_PT_SUBSTEP(1);
           advance_to(s, t_next);
           if (pending)
             rc_join[k & 1] = dem_forces_join(s, accumulate, dt);
@@ -579,15 +604,21 @@ static int substeps_team(WearEffect *e, DemState *s, DemArrays *a, int64_t nsub,
             rc_join[k & 1] = dem_sleep_keep_walls(s);
           if (!rc_join[k & 1])
             rc_rebuild = rebuild(s, a, a->x, s->time, 0);
+          DEM_PT(DEM_PT_RB_PREP);
           if (!rc_join[k & 1] && !rc_rebuild)
             rc_rebuild = dem_forces_prepare(s, a);
           s->steps++; /* counted as the serial loop does, before this step's check */
+          DEM_PT(DEM_PT_WAIT_RB);
         }
+        DEM_PT_SYNC();
+        DEM_PT(DEM_PT_OTHER);
         if (rc_rebuild || rc_join[k & 1])
           break;
       } else {
 #pragma omp single nowait
         {
+          DEM_PT(DEM_PT_JOIN);
+          DEM_PT_SUBSTEP(0);
           advance_to(s, t_next);
           if (pending)
             rc_join[k & 1] = dem_forces_join(s, accumulate, dt);
@@ -597,25 +628,33 @@ static int substeps_team(WearEffect *e, DemState *s, DemArrays *a, int64_t nsub,
         }
       }
       dem_forces_team(s, a, dt, accumulate);
+      DEM_PT(DEM_PT_KICK);
       dem_forces_range(s, t, nt, a->n, &i0, &i1); /* a rebuild may have moved it */
       dem_kick_range(i0, i1, a->v, a->w, a->f, a->t, a->m, a->r, 0.5 * dt, asleep);
       pending = 1;
       if ((k & 63) == 63 || k == nsub - 1) {
+        DEM_PT(DEM_PT_WAIT3);
 #pragma omp barrier
+        DEM_PT_SYNC();
 #pragma omp single
         {
+          DEM_PT(DEM_PT_CHECK);
           if (!rc_join[k & 1]) /* keep an error of the join after barrier 1 */
             rc_join[k & 1] = dem_forces_join(s, accumulate, dt);
           if (!rc_join[k & 1] && s->sleep.n)
             rc_join[k & 1] = dem_sleep_keep_walls(s);
           if (!rc_join[k & 1])
             rc_check = nonfinite(e, s, a);
+          DEM_PT(DEM_PT_WAIT3);
         }
+        DEM_PT_SYNC();
+        DEM_PT(DEM_PT_OTHER);
         pending = 0;
         if (rc_check || rc_join[k & 1])
           break;
       }
     }
+    DEM_PT(DEM_PT_OTHER);
   }
   free(part);
   if (rc_surf)
@@ -714,19 +753,26 @@ static int dem_step(WearEffect *e, void *state, WearScene *scene, double *advanc
       return rc;
   }
   for (int64_t k = 0; k < nsub && s->threads == 1; k++) { /* serial: no OpenMP call */
+    DEM_PT(DEM_PT_KICKDRIFT);
     dem_kick(a.n, a.v, a.w, a.f, a.t, a.m, a.r, 0.5 * dt);
     dem_drift(a.n, a.x, a.v, dt);
     s->time = t0 + (double)(k + 1) * dt;
+    DEM_PT(DEM_PT_SURF_NEXT);
     if (s->nsurf && dem_surfaces_update(s, s->time))
       return wear_effect_error(e, WEAR_ERR_ARGUMENT, "surface positions failed");
-    if (need_rebuild(s, &a)) {
+    DEM_PT(DEM_PT_CHECK);
+    const int due = need_rebuild(s, &a);
+    DEM_PT_SUBSTEP(due);
+    if (due) {
       rc = rebuild(s, &a, a.x, s->time, 0);
       if (rc)
         return wear_effect_error(e, rc, "out of memory rebuilding the neighbour lists");
+      DEM_PT(DEM_PT_RB_PREP);
     }
     rc = dem_forces(s, &a, dt, s->tool >= 0, dt);
     if (rc)
       return wear_effect_error(e, rc, "out of memory in the force loop");
+    DEM_PT(DEM_PT_KICK);
     if (s->sleep.n) {
       dem_sleep_hold(s, &a);
       if (dem_sleep_keep_walls(s))
@@ -736,11 +782,13 @@ static int dem_step(WearEffect *e, void *state, WearScene *scene, double *advanc
     dem_kick(a.n, a.v, a.w, a.f, a.t, a.m, a.r, 0.5 * dt);
     s->steps++;
     if ((k & 63) == 63 || k == nsub - 1) {
+      DEM_PT(DEM_PT_CHECK);
       rc = nonfinite(e, s, &a);
       if (rc)
         return rc;
     }
   }
+  DEM_PT(DEM_PT_OTHER);
   s->time = t0 + duration;
   *advance = duration;
   if (dem_sleep_keep_touches(&s->sleep, &a))

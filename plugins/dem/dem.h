@@ -156,6 +156,18 @@ void dem_hist_free(DemHistSet *s);
 int dem_hist_from_pairs(DemHistSet *s, const DemPairs *p, const int64_t *ids);
 void dem_hist_to_pairs(const DemHistSet *s, DemPairs *p, const int64_t *ids);
 
+/* The same across a rebuild that keeps the particles (same indices, so an index pair names the
+ * same id pair): dem_pairs_keep puts the touching pairs of the old list into keep grouped by
+ * their i (the lower id's index; keys (i, j, 0) in indices, not ids), with each particle's
+ * first entry in start (n + 1); dem_pairs_carry gives each new pair of [k0, k1) its history
+ * from there.  The histories are those of dem_hist_from_pairs + dem_hist_to_pairs, without
+ * the sort and the binary searches; dem_pairs_carry on disjoint ranges may run on several
+ * threads at once. */
+int dem_pairs_keep(DemHistSet *keep, int32_t **start, int64_t *cap_start, const DemPairs *old,
+                   int64_t n);
+void dem_pairs_carry(DemPairs *p, const DemHistSet *keep, const int32_t *start, int64_t k0,
+                     int64_t k1);
+
 /* ---- walls and meshes --------------------------------------------------------------------- */
 typedef struct DemPlane {
   double p[3], n[3]; /* a point and the unit normal pointing into the domain */
@@ -278,13 +290,17 @@ typedef struct DemState {
   int64_t steps, rebuilds, escaped;
   DemCells cells;
   DemPairs pairs;
+  int32_t *keep_start;      /* scratch of a rebuild: hist_pp's entries by particle index */
+  int64_t cap_keep_start;
   DemMeshCand mc;
   double *x_ref;            /* positions at the last rebuild */
   double t_ref;             /* time of the last rebuild */
   int64_t n_ref, cap_ref;
   uint64_t gen;             /* particle generation the lists were built for */
   int forces_valid, restored;
-  DemHistSet hist_pp;       /* scratch: pair histories across a rebuild (and restore) */
+  DemHistSet hist_pp;       /* pair histories by id at the end of an outer step and across a
+                             * change of the particles or a restore; scratch of a rebuild
+                             * (by index: dem_pairs_keep) */
   DemHistSet hist_w, hist_wn; /* wall and mesh contacts of the last step, and this step's */
   DemAccum acc;
   int accum_on;

@@ -45,6 +45,7 @@
 #endif
 
 #include "contact_hertz.h" /* includes dem.h */
+#include "phase_timers.h"
 
 #define DEM_MAX_HITS 16
 
@@ -657,8 +658,14 @@ static void pairs_team(DemState *s, const DemArrays *a, DemFast *F, double dt_hi
         F->w[3 * k + c] = a->w[3 * i + c];
       }
     }
+    DEM_PT_SYNC();
   }
-#pragma omp for schedule(static)
+  DEM_PT(DEM_PT_CROSS);
+  /* Each cross pair writes only its own slots (pf, pvalid, its history), so any schedule
+   * gives the same numbers.  Dynamic, in chunks: a thread that comes late (the one that did
+   * the join before, dem.c) takes fewer, and cross pairs of unequal cost (touching or not)
+   * are shared out; a static half each cost up to 2x on one thread (phase timers). */
+#pragma omp for schedule(dynamic, 32) nowait
   for (int64_t c = 0; c < nc; c++) {
     const int64_t k = F->cross[c];
     const int sl = asleep ? pair_sleep(asleep, F, F->pi[k], F->pj[k]) : 0;
@@ -670,6 +677,10 @@ static void pairs_team(DemState *s, const DemArrays *a, DemFast *F, double dt_hi
         dem_sleep_touch(s, a, perm[F->pi[k]], perm[F->pj[k]]);
     }
   }
+  DEM_PT(DEM_PT_WAIT2);
+#pragma omp barrier
+  DEM_PT_SYNC();
+  DEM_PT(DEM_PT_BLOCK);
   if (aligned) {
     block_pairs(s, a, F, t, dt_hist);
     return;
@@ -677,6 +688,7 @@ static void pairs_team(DemState *s, const DemArrays *a, DemFast *F, double dt_hi
 #pragma omp for schedule(static, 1)
   for (int b = 0; b < F->nblk; b++)
     block_pairs(s, a, F, b, dt_hist);
+  DEM_PT_SYNC();
 }
 
 /* Plane walls of particle i (caller's index); histories into hist_out. */
@@ -754,9 +766,12 @@ static int walls_range(DemState *s, const DemArrays *a, int64_t i0, int64_t i1, 
       continue;
     if (s->nplanes && planes_of(s, a, i, dt_hist, &cursor, &B->hist))
       return WEAR_ERR_MEMORY;
-    if (s->nsurf && s->mc.start[i] != s->mc.start[i + 1] &&
-        surfaces_of(s, a, i, dt_hist, accumulate, &cursor, B))
-      return WEAR_ERR_MEMORY;
+    if (s->nsurf && s->mc.start[i] != s->mc.start[i + 1]) {
+      const double t_surf = DEM_PT_NOW();
+      if (surfaces_of(s, a, i, dt_hist, accumulate, &cursor, B))
+        return WEAR_ERR_MEMORY;
+      DEM_PT_SURF_ADD(DEM_PT_NOW() - t_surf);
+    }
   }
   return WEAR_OK;
 }
@@ -893,6 +908,7 @@ static void walls_team(DemState *s, const DemArrays *a, double dt_hist, int accu
   B->nhits = 0;
   int64_t i0, i1;
   dem_forces_range(s, t, nt, a->n, &i0, &i1);
+  DEM_PT(DEM_PT_WALLS);
   B->err = walls_range(s, a, i0, i1, dt_hist, accumulate, B);
 }
 
@@ -964,6 +980,7 @@ void dem_forces_team(DemState *s, const DemArrays *a, double dt_hist, int accumu
   } else { /* not in block form (no cells): the serial pair pass */
 #pragma omp single
     pairs_whole(s, a, F, dt_hist);
+    DEM_PT_SYNC();
   }
   walls_team(s, a, dt_hist, accumulate, t, nt);
 }
@@ -1001,10 +1018,13 @@ int dem_forces(DemState *s, const DemArrays *a, double dt_hist, int accumulate, 
     dem_forces_team(s, a, dt_hist, accumulate); /* the region's end: every force complete */
     return dem_forces_join(s, accumulate, dt_acc);
   }
+  DEM_PT(DEM_PT_BLOCK);
   pairs_whole(s, a, F, dt_hist);
   s->hist_wn.n = 0;
+  DEM_PT(DEM_PT_WALLS);
   if (walls_serial(s, a, dt_hist, accumulate))
     return WEAR_ERR_MEMORY;
+  DEM_PT(DEM_PT_JOIN);
   if (accumulate)
     tool_accumulate(s, F, 1, dt_acc);
   walls_swap(s);
