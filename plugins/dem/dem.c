@@ -115,6 +115,10 @@ static void state_free(void *p) {
   dem_cells_free(&s->cells);
   dem_pairs_free(&s->pairs);
   free(s->keep_start);
+  for (int t = 0; t < s->npart; t++)
+    dem_pairs_free(&s->pair_part[t]);
+  free(s->pair_part);
+  free(s->pair_cut);
   dem_mesh_candidates_free(&s->mc);
   free(s->x_ref);
   dem_hist_free(&s->hist_pp);
@@ -348,11 +352,17 @@ static int dem_setup(WearEffect *e, void *state, WearScene *scene) {
   return WEAR_OK;
 }
 
-static int rebuild(DemState *s, const DemArrays *a, const double *xb, double tb, int keep_hist) {
+/* A neighbour-list build from the positions xb at time tb, in three parts (rebuild; the
+ * threaded loop runs the middle one on every thread): the histories set aside and the cells
+ * (rebuild_start), the pair list with its histories, the surfaces' candidates (rebuild_end).
+ * keep_hist: the histories by id are in hist_pp already (the particles changed, or a
+ * restart); else the particles are those of the current list and its histories are carried
+ * by index (*by_index). */
+static int rebuild_start(DemState *s, const DemArrays *a, const double *xb, double tb,
+                         int keep_hist, int *by_index_out) {
   DEM_PT(DEM_PT_RB_HIST);
-  /* keep_hist: the histories by id in hist_pp (the particles changed, or a restart); else the
-   * particles are the same and the old list's histories are carried by index */
   const int by_index = !keep_hist && s->n_ref == a->n;
+  *by_index_out = by_index;
   if (by_index) {
     if (dem_pairs_keep(&s->hist_pp, &s->keep_start, &s->cap_keep_start, &s->pairs, a->n))
       return WEAR_ERR_MEMORY;
@@ -375,14 +385,10 @@ static int rebuild(DemState *s, const DemArrays *a, const double *xb, double tb,
     rmax = fmax(rmax, a->r[i]);
   if (dem_cells_build(&s->cells, a->n, s->x_ref, 2 * rmax + s->skin))
     return WEAR_ERR_MEMORY;
-  DEM_PT(DEM_PT_RB_PAIRS);
-  if (dem_pairs_build(&s->pairs, &s->cells, a->n, s->x_ref, a->r, a->id, s->skin))
-    return WEAR_ERR_MEMORY;
-  DEM_PT(DEM_PT_RB_HTOP);
-  if (by_index)
-    dem_pairs_carry(&s->pairs, &s->hist_pp, s->keep_start, 0, s->pairs.n);
-  else
-    dem_hist_to_pairs(&s->hist_pp, &s->pairs, a->id);
+  return WEAR_OK;
+}
+
+static int rebuild_end(DemState *s, const DemArrays *a, double tb) {
   s->hist_pp.n = 0;
   DEM_PT(DEM_PT_RB_MESH);
   if (s->nsurf) {
@@ -397,6 +403,74 @@ static int rebuild(DemState *s, const DemArrays *a, const double *xb, double tb,
       return WEAR_ERR_ARGUMENT;
   }
   s->rebuilds++;
+  return WEAR_OK;
+}
+
+static int rebuild(DemState *s, const DemArrays *a, const double *xb, double tb, int keep_hist) {
+  int by_index;
+  if (rebuild_start(s, a, xb, tb, keep_hist, &by_index))
+    return WEAR_ERR_MEMORY;
+  DEM_PT(DEM_PT_RB_PAIRS);
+  if (dem_pairs_build(&s->pairs, &s->cells, a->n, s->x_ref, a->r, a->id, s->skin))
+    return WEAR_ERR_MEMORY;
+  DEM_PT(DEM_PT_RB_HTOP);
+  if (by_index)
+    dem_pairs_carry(&s->pairs, &s->hist_pp, s->keep_start, 0, s->pairs.n);
+  else
+    dem_hist_to_pairs(&s->hist_pp, &s->pairs, a->id);
+  return rebuild_end(s, a, tb);
+}
+
+/* threads > 1, in the parallel loop: the middle part of a rebuild, by every thread of the team
+ * on its range of cells (rebuild_split, by one thread before): its pairs with their carried
+ * histories, thread 0 straight into the list, the others into their own buffers (kept from
+ * rebuild to rebuild: no allocation in the common case) that rebuild_join copies behind in
+ * thread order, which is the serial list.  Returns the thread's error. */
+static int rebuild_split(DemState *s, int nt) {
+  if (s->npart < nt) {
+    DemPairs *g = realloc(s->pair_part, (size_t)nt * sizeof *g);
+    if (!g)
+      return WEAR_ERR_MEMORY;
+    memset(g + s->npart, 0, (size_t)(nt - s->npart) * sizeof *g);
+    s->pair_part = g;
+    int64_t *c = realloc(s->pair_cut, (size_t)(nt + 1) * sizeof *c);
+    if (!c)
+      return WEAR_ERR_MEMORY;
+    s->pair_cut = c;
+    s->npart = nt;
+  }
+  s->pairs.n = 0;
+  s->pairs.version++;
+  return dem_cells_split(&s->cells, s->n_ref, nt, s->pair_cut);
+}
+
+static int rebuild_part(DemState *s, const DemArrays *a, int t) {
+  DemPairs *P = t == 0 ? &s->pairs : &s->pair_part[t];
+  /* built in a copy on this thread's stack: the list's count changes at every pair, and in
+   * the state it shares a cache line with what the other threads read (the cells), which
+   * made two threads together as slow as one (false sharing) */
+  DemPairs L = *P;
+  if (t > 0)
+    L.n = 0;
+  const DemCells cells = s->cells;
+  int rc = dem_pairs_build_cells(&L, &cells, s->pair_cut[t], s->pair_cut[t + 1], s->x_ref, a->r,
+                                 a->id, s->skin);
+  if (!rc)
+    dem_pairs_carry(&L, &s->hist_pp, s->keep_start, 0, L.n);
+  *P = L;
+  return rc;
+}
+
+/* One thread, after every part: room for the whole list; *at: where each part goes. */
+static int rebuild_join(DemState *s, int nt, int64_t *at) {
+  int64_t total = s->pairs.n;
+  for (int t = 1; t < nt; t++) {
+    at[t] = total;
+    total += s->pair_part[t].n;
+  }
+  if (dem_pairs_reserve(&s->pairs, total))
+    return WEAR_ERR_MEMORY;
+  s->pairs.n = total;
   return WEAR_OK;
 }
 
@@ -548,10 +622,14 @@ static int substeps_team(WearEffect *e, DemState *s, DemArrays *a, int64_t nsub,
   const int T = s->threads, accumulate = s->tool >= 0;
   const uint8_t *asleep = s->sleep.n ? s->sleep.flag : NULL;
   double *part = calloc((size_t)T * 8, sizeof *part); /* per thread, a cache line apart */
-  if (!part || dem_forces_prepare(s, a)) {
+  /* a threaded rebuild: where each thread's part of the pair list goes, then its error */
+  int64_t *part_at = calloc((size_t)T * 2, sizeof *part_at);
+  if (!part || !part_at || dem_forces_prepare(s, a)) {
     free(part);
+    free(part_at);
     return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory in the force loop");
   }
+  int rb_team = 0; /* the rebuild's pair list is made by the team (set by one thread) */
   int rc_surf = 0, rc_rebuild = 0, rc_check = 0;
   /* the join's error, by the parity of the sub-step that joins: the join after barrier 1 of
    * sub-step k writes rc_join[k & 1] while the others may still be reading rc_join[(k - 1) &
@@ -580,8 +658,10 @@ static int substeps_team(WearEffect *e, DemState *s, DemArrays *a, int64_t nsub,
         ds2 = surface_shift2_next(s);
       }
       DEM_PT(DEM_PT_KICKDRIFT);
+      dem_forces_range_begin(s, t, nt);
       part[8 * t] = dem_kick_drift_range(i0, i1, a->x, a->v, a->w, a->f, a->t, a->m, a->r,
                                          0.5 * dt, dt, s->x_ref);
+      dem_forces_range_end(s, t, nt);
       DEM_PT(DEM_PT_WAIT1);
 #pragma omp barrier
       DEM_PT_SYNC();
@@ -602,8 +682,52 @@ static int substeps_team(WearEffect *e, DemState *s, DemArrays *a, int64_t nsub,
             rc_join[k & 1] = dem_forces_join(s, accumulate, dt);
           if (!rc_join[k & 1] && pending && s->sleep.n)
             rc_join[k & 1] = dem_sleep_keep_walls(s);
-          if (!rc_join[k & 1])
-            rc_rebuild = rebuild(s, a, a->x, s->time, 0);
+          rb_team = 0;
+          if (!rc_join[k & 1]) {
+            int by_index;
+            rc_rebuild = rebuild_start(s, a, a->x, s->time, 0, &by_index);
+            if (!rc_rebuild && by_index) {
+              rc_rebuild = rebuild_split(s, nt);
+              rb_team = !rc_rebuild;
+            } else if (!rc_rebuild) { /* not met in this loop: by id, on this thread */
+              DEM_PT(DEM_PT_RB_PAIRS);
+              if (dem_pairs_build(&s->pairs, &s->cells, a->n, s->x_ref, a->r, a->id, s->skin))
+                rc_rebuild = WEAR_ERR_MEMORY;
+              else
+                dem_hist_to_pairs(&s->hist_pp, &s->pairs, a->id);
+            }
+          }
+          DEM_PT(DEM_PT_WAIT_RB);
+        }
+        DEM_PT_SYNC();
+        if (rb_team) { /* the pair list by all (rebuild_part), joined in thread order */
+          DEM_PT(DEM_PT_RB_PAIRS);
+          part_at[T + t] = rebuild_part(s, a, t);
+          DEM_PT(DEM_PT_WAIT_RB);
+#pragma omp barrier
+          DEM_PT_SYNC();
+#pragma omp single
+          {
+            DEM_PT(DEM_PT_RB_PAIRS);
+            for (int q = 0; q < nt; q++)
+              if (part_at[T + q])
+                rc_rebuild = WEAR_ERR_MEMORY;
+            if (!rc_rebuild)
+              rc_rebuild = rebuild_join(s, nt, part_at);
+            DEM_PT(DEM_PT_WAIT_RB);
+          }
+          DEM_PT_SYNC();
+          DEM_PT(DEM_PT_RB_PAIRS);
+          if (!rc_rebuild && t > 0)
+            dem_pairs_append(&s->pairs, part_at[t], &s->pair_part[t]);
+          DEM_PT(DEM_PT_WAIT_RB);
+#pragma omp barrier
+          DEM_PT_SYNC();
+        }
+#pragma omp single
+        {
+          if (!rc_join[k & 1] && !rc_rebuild)
+            rc_rebuild = rebuild_end(s, a, s->time);
           DEM_PT(DEM_PT_RB_PREP);
           if (!rc_join[k & 1] && !rc_rebuild)
             rc_rebuild = dem_forces_prepare(s, a);
@@ -631,6 +755,7 @@ static int substeps_team(WearEffect *e, DemState *s, DemArrays *a, int64_t nsub,
       DEM_PT(DEM_PT_KICK);
       dem_forces_range(s, t, nt, a->n, &i0, &i1); /* a rebuild may have moved it */
       dem_kick_range(i0, i1, a->v, a->w, a->f, a->t, a->m, a->r, 0.5 * dt, asleep);
+      dem_forces_range_end(s, t, nt); /* begun by dem_forces_team */
       pending = 1;
       if ((k & 63) == 63 || k == nsub - 1) {
         DEM_PT(DEM_PT_WAIT3);
@@ -657,6 +782,7 @@ static int substeps_team(WearEffect *e, DemState *s, DemArrays *a, int64_t nsub,
     DEM_PT(DEM_PT_OTHER);
   }
   free(part);
+  free(part_at);
   if (rc_surf)
     return wear_effect_error(e, WEAR_ERR_ARGUMENT, "surface positions failed");
   if (rc_rebuild)

@@ -126,6 +126,16 @@ void dem_cells_free(DemCells *c);
 int dem_pairs_build(DemPairs *p, const DemCells *c, int64_t n, const double *x,
                     const double *r, const int64_t *ids, double skin);
 void dem_pairs_free(DemPairs *p);
+/* The pair build in parts (threads > 1, dem.c): dem_cells_split cuts the cells (linear order)
+ * into nt ranges of about equal particle counts (cut: nt + 1 cells); dem_pairs_build_cells
+ * appends the pairs of the cells [cell0, cell1) to p, in the order dem_pairs_build makes them,
+ * so that the parts of the ranges in order are its list; dem_pairs_append copies a part into
+ * p at pair `at` (p reserved for it by dem_pairs_reserve). */
+int dem_cells_split(const DemCells *c, int64_t n, int nt, int64_t *cut);
+int dem_pairs_build_cells(DemPairs *p, const DemCells *c, int64_t cell0, int64_t cell1,
+                          const double *x, const double *r, const int64_t *ids, double skin);
+int dem_pairs_reserve(DemPairs *p, int64_t want);
+void dem_pairs_append(DemPairs *p, int64_t at, const DemPairs *part);
 
 /* ---- contact history (contact_history.c) -------------------------------------------------- */
 /* A stored tangential displacement: key (a, b, c) = (id_i, id_j, 0) for particle pairs,
@@ -292,6 +302,10 @@ typedef struct DemState {
   DemPairs pairs;
   int32_t *keep_start;      /* scratch of a rebuild: hist_pp's entries by particle index */
   int64_t cap_keep_start;
+  DemPairs *pair_part;      /* threads > 1: thread t's part of a rebuild's pair list (t > 0;
+                             * thread 0 builds into pairs), kept from rebuild to rebuild */
+  int64_t *pair_cut;        /* threads + 1: the cells of each thread's part */
+  int npart;
   DemMeshCand mc;
   double *x_ref;            /* positions at the last rebuild */
   double t_ref;             /* time of the last rebuild */
@@ -336,6 +350,12 @@ int dem_forces_prepare(DemState *s, const DemArrays *a);
 void dem_forces_range(const DemState *s, int t, int nt, int64_t n, int64_t *i0, int64_t *i1);
 void dem_forces_team(DemState *s, const DemArrays *a, double dt_hist, int accumulate);
 int dem_forces_join(DemState *s, int accumulate, double dt_acc);
+/* Thread t's CPU time on its own range (the kick and drift; the pair pass's block, which
+ * dem_forces_team begins, to the end of the kick), summed until the next cut of the blocks,
+ * which puts the cut at equal measured cost (forces.c, blocks_measured).  Only where the
+ * ranges are the blocks; elsewhere nothing. */
+void dem_forces_range_begin(DemState *s, int t, int nt);
+void dem_forces_range_end(DemState *s, int t, int nt);
 /* Surface node positions at time t. */
 int dem_surfaces_update(DemState *s, double t);
 /* sleep.c: set the sleep flags for the coming outer step of horizon seconds (zeroes the

@@ -40,6 +40,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -191,6 +192,9 @@ typedef struct DemWallBuf {
   DemToolHit *hits;
   int64_t nhits, cap_hits;
   int err;         /* the range's error (out of memory), read by the join */
+  /* each thread writes its buffer's counts at every contact: a cache line between two
+   * buffers, so that no two threads write the same line (false sharing) */
+  char pad[64];
 } DemWallBuf;
 
 /* Particles in cell order and the pair list in that order. */
@@ -227,6 +231,15 @@ typedef struct DemFast {
   int used;              /* the buffers the last walls pass filled (the team's size) */
   double *wcost;         /* n + 1: running sum of each particle's wall work (threads > 1) */
   uint64_t wcost_version;
+  /* Measured re-balance (in place, aligned): each thread's CPU time on its own range (block
+   * pairs, walls, both kicks, drift) since the blocks were cut, 8 doubles apart (a cache line
+   * each), and the cut they were measured on; blocks_build cuts the next blocks at equal
+   * measured cost (dem_forces_range_cost). */
+  double *tcost;         /* 8 per thread */
+  int64_t *tcost_bp;     /* nblk + 1: the blocks the times belong to */
+  int tcost_nblk;        /* 0: no measurement */
+  double *ccost;         /* n + 1: scratch, running estimated cost */
+  int64_t cap_ccost;
 } DemFast;
 
 void dem_forces_free(DemState *s) {
@@ -261,6 +274,9 @@ void dem_forces_free(DemState *s) {
   }
   free(F->wb);
   free(F->wcost);
+  free(F->tcost);
+  free(F->tcost_bp);
+  free(F->ccost);
   free(F);
   s->fast = NULL;
 }
@@ -271,6 +287,45 @@ static int grow(void **p, int64_t count, size_t size) {
     return WEAR_ERR_MEMORY;
   *p = g;
   return WEAR_OK;
+}
+
+/* The running estimated cost ccost (n + 1) scaled, old block by old block, by the CPU time
+ * measured on it per unit of estimate (the blocks the times were measured on; the particles
+ * keep their indices across a rebuild in place, so the old cut still names the same
+ * particles).  The estimate gets the shape within a block right (pairs, walls), the times its
+ * level: contacts against distance tests, the tool's contacts, cache effects.  A scale is
+ * kept within 1/2 and 2 of the mean, so that one odd measurement cannot throw the cut far
+ * off; with no measurement, or blocks of another count, nothing changes.  The cut decides
+ * only which thread does what: results are the same for every cut. */
+static void blocks_measured(DemFast *F, int64_t n) {
+  const int nb = F->tcost_nblk;
+  if (nb < 2 || !F->tcost || F->tcost_bp[nb] != n)
+    return;
+  double scale[256], tsum = 0, esum = 0;
+  if (nb > 256)
+    return;
+  for (int b = 0; b < nb; b++) {
+    const double e = F->ccost[F->tcost_bp[b + 1]] - F->ccost[F->tcost_bp[b]];
+    const double t = F->tcost[8 * b];
+    if (!(e > 0) || !(t > 0))
+      return; /* an empty block or no time: keep the estimate */
+    scale[b] = t / e;
+    tsum += t;
+    esum += e;
+  }
+  const double mean = tsum / esum;
+  for (int b = 0; b < nb; b++)
+    scale[b] = fmin(fmax(scale[b] / mean, 0.5), 2.0);
+  double run = 0, last = 0;
+  int b = 0;
+  for (int64_t i = 0; i <= n; i++) { /* ccost[i] becomes the scaled running sum */
+    while (b < nb - 1 && i > F->tcost_bp[b + 1])
+      b++;
+    const double c = F->ccost[i];
+    run += scale[b] * (c - last);
+    last = c;
+    F->ccost[i] = run;
+  }
 }
 
 /* threads > 1: the pairs in blocks.  In cell order a pair's lower particle is the one whose
@@ -302,20 +357,35 @@ static int blocks_build(DemState *s, DemFast *F) {
     /* In place the blocks are also the threads' ranges of the walls pass and the kicks
      * (dem_forces_range): cut at equal work, in units of a pair-list entry (distance test and,
      * for the half that touch, the contact): a plane test or a kick and drift a quarter, a
-     * surface candidate (closest point on a triangle, four plane tests by wall_cost) one. */
-    const double total = (double)np + 0.25 * (F->wcost[n] + (double)n);
+     * surface candidate (closest point on a triangle, four plane tests by wall_cost) one;
+     * then scaled per old block by the time measured on it (blocks_measured). */
+    if (n + 1 > F->cap_ccost) {
+      if (grow((void **)&F->ccost, n + 1, sizeof *F->ccost))
+        return WEAR_ERR_MEMORY;
+      F->cap_ccost = n + 1;
+    }
     int64_t k = 0;
-    int b = 1;
-    for (int64_t i = 0; i < n && b < nb; i++) {
+    for (int64_t i = 0; i <= n; i++) {
       while (k < np && (F->pi[k] < F->pj[k] ? F->pi[k] : F->pj[k]) < i)
         k++; /* k: the pairs whose lower particle is before i */
-      const double before = (double)k + 0.25 * (F->wcost[i] + (double)i);
-      while (b < nb && before >= total * b / nb)
-        F->bp[b++] = i;
+      F->ccost[i] = (double)k + 0.25 * (F->wcost[i] + (double)i);
     }
+    blocks_measured(F, n);
+    const double total = F->ccost[n];
+    int b = 1;
+    for (int64_t i = 0; i < n && b < nb; i++)
+      while (b < nb && F->ccost[i] >= total * b / nb)
+        F->bp[b++] = i;
     while (b < nb)
       F->bp[b++] = n;
+    if (grow((void **)&F->tcost, 8 * (int64_t)nb, sizeof *F->tcost) ||
+        grow((void **)&F->tcost_bp, nb + 1, sizeof *F->tcost_bp))
+      return WEAR_ERR_MEMORY;
+    memset(F->tcost, 0, (size_t)(8 * nb) * sizeof *F->tcost);
+    memcpy(F->tcost_bp, F->bp, (size_t)(nb + 1) * sizeof *F->bp);
+    F->tcost_nblk = nb;
   } else {
+    F->tcost_nblk = 0;
     for (int b = 1; b < nb; b++) { /* boundaries at the lower particle of pair b np / nb */
       int64_t kt = np * b / nb;
       int64_t pb = np > 0 ? (F->pi[kt] < F->pj[kt] ? F->pi[kt] : F->pj[kt]) : n * b / nb;
@@ -682,6 +752,7 @@ static void pairs_team(DemState *s, const DemArrays *a, DemFast *F, double dt_hi
   DEM_PT_SYNC();
   DEM_PT(DEM_PT_BLOCK);
   if (aligned) {
+    dem_forces_range_begin(s, t, F->nblk); /* ended after the kick (dem.c) */
     block_pairs(s, a, F, t, dt_hist);
     return;
   }
@@ -880,6 +951,33 @@ static int walls_serial(DemState *s, const DemArrays *a, double dt_hist, int acc
  * order is the cell order, one block per thread). */
 static int team_aligned(const DemFast *F, int nt) {
   return F->blocks && F->in_place && nt == F->nblk;
+}
+
+/* The calling thread's CPU time (the work it did, whatever else the machine runs). */
+static double thread_cpu(void) {
+  struct timespec ts;
+#ifdef CLOCK_THREAD_CPUTIME_ID
+  if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) == 0)
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+#endif
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int measuring(const DemFast *F, int nt) {
+  return team_aligned(F, nt) && F->tcost_nblk == nt;
+}
+
+void dem_forces_range_begin(DemState *s, int t, int nt) {
+  DemFast *F = s->fast;
+  if (measuring(F, nt))
+    F->tcost[8 * t + 1] = thread_cpu();
+}
+
+void dem_forces_range_end(DemState *s, int t, int nt) {
+  DemFast *F = s->fast;
+  if (measuring(F, nt))
+    F->tcost[8 * t] += thread_cpu() - F->tcost[8 * t + 1];
 }
 
 void dem_forces_range(const DemState *s, int t, int nt, int64_t n, int64_t *i0, int64_t *i1) {

@@ -83,9 +83,13 @@ void dem_pairs_free(DemPairs *p) {
   memset(p, 0, sizeof *p);
 }
 
-static int pairs_push(DemPairs *p, int32_t i, int32_t j) {
-  if (p->n == p->cap) {
-    int64_t cap = p->cap ? 2 * p->cap : 1024;
+int dem_pairs_reserve(DemPairs *p, int64_t want) {
+  if (want <= p->cap)
+    return WEAR_OK;
+  int64_t cap = p->cap ? p->cap : 1024;
+  while (cap < want)
+    cap *= 2;
+  {
     int32_t *a = realloc(p->i, (size_t)cap * sizeof *a);
     if (!a)
       return WEAR_ERR_MEMORY;
@@ -108,6 +112,12 @@ static int pairs_push(DemPairs *p, int32_t i, int32_t j) {
     p->touch = t;
     p->cap = cap;
   }
+  return WEAR_OK;
+}
+
+static int pairs_push(DemPairs *p, int32_t i, int32_t j) {
+  if (p->n == p->cap && dem_pairs_reserve(p, p->n + 1))
+    return WEAR_ERR_MEMORY;
   p->i[p->n] = i;
   p->j[p->n] = j;
   p->ht[3 * p->n] = p->ht[3 * p->n + 1] = p->ht[3 * p->n + 2] = 0;
@@ -131,29 +141,59 @@ int dem_pairs_build(DemPairs *p, const DemCells *c, int64_t n, const double *x,
   (void)n;
   p->n = 0;
   p->version++;
+  return dem_pairs_build_cells(p, c, 0, c->ncells, x, r, ids, skin);
+}
+
+int dem_pairs_build_cells(DemPairs *p, const DemCells *c, int64_t cell0, int64_t cell1,
+                          const double *x, const double *r, const int64_t *ids, double skin) {
   const int64_t nx = c->nc[0], ny = c->nc[1], nz = c->nc[2];
-  for (int64_t cz = 0; cz < nz; cz++)
-    for (int64_t cy = 0; cy < ny; cy++)
-      for (int64_t cx = 0; cx < nx; cx++) {
-        int64_t cell = (cz * ny + cy) * nx + cx;
-        for (int32_t i = c->head[cell]; i >= 0; i = c->next[i]) {
-          for (int32_t j = c->next[i]; j >= 0; j = c->next[j])
-            if (maybe_pair(p, i, j, x, r, ids, skin))
-              return WEAR_ERR_MEMORY;
-          for (int dz = -1; dz <= 1; dz++)
-            for (int dy = -1; dy <= 1; dy++)
-              for (int dx = -1; dx <= 1; dx++) {
-                int64_t qx = cx + dx, qy = cy + dy, qz = cz + dz;
-                if (qx < 0 || qy < 0 || qz < 0 || qx >= nx || qy >= ny || qz >= nz)
-                  continue;
-                int64_t other = (qz * ny + qy) * nx + qx;
-                if (other <= cell)
-                  continue;
-                for (int32_t j = c->head[other]; j >= 0; j = c->next[j])
-                  if (maybe_pair(p, i, j, x, r, ids, skin))
-                    return WEAR_ERR_MEMORY;
-              }
-        }
-      }
+  for (int64_t cell = cell0; cell < cell1; cell++) { /* linear order: z, then y, then x */
+    const int64_t cx = cell % nx, cy = (cell / nx) % ny, cz = cell / (nx * ny);
+    for (int32_t i = c->head[cell]; i >= 0; i = c->next[i]) {
+      for (int32_t j = c->next[i]; j >= 0; j = c->next[j])
+        if (maybe_pair(p, i, j, x, r, ids, skin))
+          return WEAR_ERR_MEMORY;
+      for (int dz = -1; dz <= 1; dz++)
+        for (int dy = -1; dy <= 1; dy++)
+          for (int dx = -1; dx <= 1; dx++) {
+            int64_t qx = cx + dx, qy = cy + dy, qz = cz + dz;
+            if (qx < 0 || qy < 0 || qz < 0 || qx >= nx || qy >= ny || qz >= nz)
+              continue;
+            int64_t other = (qz * ny + qy) * nx + qx;
+            if (other <= cell)
+              continue;
+            for (int32_t j = c->head[other]; j >= 0; j = c->next[j])
+              if (maybe_pair(p, i, j, x, r, ids, skin))
+                return WEAR_ERR_MEMORY;
+          }
+    }
+  }
   return WEAR_OK;
+}
+
+int dem_cells_split(const DemCells *c, int64_t n, int nt, int64_t *cut) {
+  cut[0] = 0;
+  int t = 1;
+  int64_t before = 0; /* particles in the cells before this one */
+  for (int64_t cell = 0; cell < c->ncells && t < nt; cell++) {
+    while (t < nt && before * nt >= n * t)
+      cut[t++] = cell;
+    for (int32_t i = c->head[cell]; i >= 0; i = c->next[i])
+      before++;
+  }
+  while (t < nt)
+    cut[t++] = c->ncells;
+  cut[nt] = c->ncells;
+  return WEAR_OK;
+}
+
+void dem_pairs_append(DemPairs *p, int64_t at, const DemPairs *part) {
+  const size_t m = (size_t)part->n;
+  if (!m)
+    return;
+  memcpy(p->i + at, part->i, m * sizeof *p->i);
+  memcpy(p->j + at, part->j, m * sizeof *p->j);
+  memcpy(p->ht + 3 * at, part->ht, 3 * m * sizeof *p->ht);
+  memcpy(p->hr + 3 * at, part->hr, 3 * m * sizeof *p->hr);
+  memcpy(p->touch + at, part->touch, m);
 }
