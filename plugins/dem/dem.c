@@ -858,7 +858,9 @@ static int dem_step(WearEffect *e, void *state, WearScene *scene, double *advanc
   s->acc.contacts = 0;
   for (int k = 0; k < s->nsurf; k++) /* the motion may be changed between outer steps */
     wear_surface_get_motion(s->surfs[k].s, s->surfs[k].v, s->surfs[k].w, s->surfs[k].origin);
-  s->sleep.distance = wear_effect_real(e, "sleep_distance"); /* may change between steps */
+  /* the sleep settings cannot change after setup (the core refuses a parameter set then);
+   * read here, next to their use, as the step reads its other parameters */
+  s->sleep.distance = wear_effect_real(e, "sleep_distance");
   s->sleep.speed = wear_effect_real(e, "sleep_speed");
   s->sleep.wake = wear_effect_real(e, "wake_speed");
   s->sleep.hold = wear_effect_real(e, "hold_distance");

@@ -15,6 +15,7 @@ dem_tests = {
   'sleep_threads': 'test_dem_sleep_threads.c',
   'surface_threads': 'test_dem_surface_threads.c',
   'threads_limit': 'test_dem_threads_limit.c',
+  'rebuild_threads': 'test_dem_rebuild_threads.c',
 }
 foreach name, src : dem_tests
   if not fs.exists(src)
