@@ -7,7 +7,8 @@
  *   libwear <rolling> threads <t> atoms <n> Z <z> ke <J> loop <s> cpu <s> <rate> particle-steps/s
  *   mem <bytes>/particle
  * Usage: bench_dem_bed BED.data ROLLING NSTEPS [THREADS [NWARM [tool]]]  (rolling: epsd, rvd,
- * none...)
+ * none...).  THREADS a list ("1,2"): the counts run side by side in one process, their outer
+ * steps taking turns (paired, below).
  * Z is the mean number of particle-particle contacts per sphere at the end (as the peer's
  * compute contact/atom), ke the kinetic energy: both show whether the bed stays settled.
  * 'tool' adds the peer's in.bench_tool variant: the closed box of make_tool_stl.py (x 40 mm,
@@ -288,26 +289,10 @@ static double coordination(int64_t n, const double *x, const double *r) {
   return n ? (double)contacts / (double)n : 0;
 }
 
-int main(int argc, char **argv) {
-  if (argc < 4) {
-    fprintf(stderr, "usage: %s BED.data ROLLING NSTEPS [THREADS [NWARM [tool]]]\n", argv[0]);
-    return 2;
-  }
-  const char *rolling = argv[2];
-  const long nsteps = atol(argv[3]);
-  const int threads = argc > 4 ? atoi(argv[4]) : 1;
-  const long nwarm = argc > 5 ? atol(argv[5]) : 200;
-  const int with_tool = argc > 6 && !strcmp(argv[6], "tool");
-  Bed b;
-  read_bed(argv[1], &b);
-  if (b.n == 0) {
-    fprintf(stderr, "%s: no atoms\n", argv[1]);
-    return 1;
-  }
-  long rss0 = rss_kib();
-  WearCtx *ctx = NULL;
-  if (wear_ctx_create(&ctx))
-    return 1;
+/* The scene: the bed's spheres, material, walls and step, the tool if asked; set up, not run. */
+static WearScene *make_scene(WearCtx *ctx, const Bed *bp, const char *rolling, int threads,
+                             long nwarm, int with_tool, Mesh *tm) {
+  const Bed b = *bp;
   WearScene *s = NULL;
   if (wear_scene_create(ctx, &s))
     die(ctx, "scene");
@@ -339,14 +324,16 @@ int main(int argc, char **argv) {
   /* one density for all (the peer's bed has one); the mass array is what the DEM uses */
   if (wear_particles_add(p, b.n, b.x, r, mat, rho))
     die(ctx, "particles");
+  free(r);
+  free(mat);
   memcpy(wear_particles_array(p, WEAR_P_VELOCITY), b.v, (size_t)b.n * 3 * sizeof(double));
   memcpy(wear_particles_array(p, WEAR_P_OMEGA), b.w, (size_t)b.n * 3 * sizeof(double));
-  Mesh tm = {0};
+  memset(tm, 0, sizeof *tm);
   if (with_tool) {
-    peer_tool(&tm);
+    peer_tool(tm);
     WearSurface *tool;
     const double vel[3] = {0, 0, -1.0}, om[3] = {0, 0, 0}, org[3] = {0, 0, 0};
-    if (wear_scene_add_surface(s, "tool", tm.nn, tm.x, tm.nt, tm.t, NULL, &tool) ||
+    if (wear_scene_add_surface(s, "tool", tm->nn, tm->x, tm->nt, tm->t, NULL, &tool) ||
         wear_surface_set_motion(tool, vel, om, org))
       die(ctx, "tool");
     /* the per-triangle accumulators over the whole run, as the peer's wear accounting */
@@ -354,6 +341,91 @@ int main(int argc, char **argv) {
   }
   if (wear_scene_setup(s))
     die(ctx, "setup");
+  return s;
+}
+
+/* THREADS given as a list ("1,2"): one scene per count, run in one process, their outer steps
+ * taking turns (in the order a b, then b a, ...), each timed alone.  The counts then see the
+ * same machine within a second or so of each other, where separate runs, minutes apart on a
+ * shared machine, see it at different speeds (docs/dem_performance.md, "Two threads").  One
+ * line per count as in the single mode (no Z or memory), then the ratios of the first
+ * count's wall time to each other's. */
+static int paired(const Bed *b, const char *rolling, long nsteps, const char *list, long nwarm,
+                  int with_tool) {
+  int th[4], nth = 0;
+  for (const char *c = list; *c && nth < 4; c++) {
+    th[nth++] = atoi(c);
+    c = strchr(c, ',');
+    if (!c)
+      break;
+  }
+  WearCtx *ctx = NULL;
+  if (wear_ctx_create(&ctx))
+    return 1;
+  WearScene *s[4];
+  Mesh tm[4];
+  for (int q = 0; q < nth; q++) {
+    s[q] = make_scene(ctx, b, rolling, th[q], nwarm, with_tool, &tm[q]);
+    if (wear_scene_run(s[q], 1))
+      die(ctx, "warm-up");
+  }
+  const long nouter = (nsteps + nwarm - 1) / nwarm;
+  double wall[4] = {0}, cpu[4] = {0};
+  for (long k = 0; k < nouter; k++)
+    for (int m = 0; m < nth; m++) {
+      const int q = k % 2 ? nth - 1 - m : m;
+      double t0 = wall_now(), c0 = cpu_now();
+      if (wear_scene_run(s[q], 1))
+        die(ctx, "run");
+      wall[q] += wall_now() - t0;
+      cpu[q] += cpu_now() - c0;
+    }
+  double load = NAN;
+  FILE *la = fopen("/proc/loadavg", "r");
+  if (la) {
+    if (fscanf(la, "%lf", &load) != 1)
+      load = NAN;
+    fclose(la);
+  }
+  const double steps = (double)(nouter * nwarm);
+  for (int q = 0; q < nth; q++) {
+    printf("libwear %-5s threads %d atoms %lld  paired  loop %.2f s  cpu %.2f s  %.3e "
+           "particle-steps/s  load1 %.2f  speedup %.3f\n",
+           rolling, th[q], (long long)b->n, wall[q], cpu[q], (double)b->n * steps / wall[q], load,
+           wall[0] / wall[q]);
+    wear_scene_destroy(&s[q]);
+    free(tm[q].x);
+    free(tm[q].t);
+  }
+  wear_ctx_destroy(&ctx);
+  return 0;
+}
+
+int main(int argc, char **argv) {
+  if (argc < 4) {
+    fprintf(stderr, "usage: %s BED.data ROLLING NSTEPS [THREADS [NWARM [tool]]]\n", argv[0]);
+    return 2;
+  }
+  const char *rolling = argv[2];
+  const long nsteps = atol(argv[3]);
+  const int threads = argc > 4 ? atoi(argv[4]) : 1;
+  const long nwarm = argc > 5 ? atol(argv[5]) : 200;
+  const int with_tool = argc > 6 && !strcmp(argv[6], "tool");
+  Bed b;
+  read_bed(argv[1], &b);
+  if (b.n == 0) {
+    fprintf(stderr, "%s: no atoms\n", argv[1]);
+    return 1;
+  }
+  if (argc > 4 && strchr(argv[4], ','))
+    return paired(&b, rolling, nsteps, argv[4], nwarm, with_tool);
+  long rss0 = rss_kib();
+  WearCtx *ctx = NULL;
+  if (wear_ctx_create(&ctx))
+    return 1;
+  Mesh tm;
+  WearScene *s = make_scene(ctx, &b, rolling, threads, nwarm, with_tool, &tm);
+  WearParticles *p = wear_scene_particles(s);
   if (wear_scene_run(s, 1))
     die(ctx, "warm-up");
   const long nouter = (nsteps + nwarm - 1) / nwarm;
@@ -409,7 +481,5 @@ int main(int argc, char **argv) {
   printf("\n");
   wear_scene_destroy(&s);
   wear_ctx_destroy(&ctx);
-  free(r);
-  free(mat);
   return 0;
 }
