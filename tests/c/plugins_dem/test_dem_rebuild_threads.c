@@ -2,13 +2,16 @@
  * of cells, the parts joined in thread order) and the pair histories carried across a rebuild
  * by particle index.
  *
- * 1. 216 colliding spheres with friction, EPSD rolling friction and three plane walls, a small
+ * 1. 512 colliding spheres with friction, EPSD rolling friction and three plane walls, a small
  *    skin (0.05 of the smallest radius) so that the lists are rebuilt every ~25 steps, 1200
  *    steps in 3 outer steps, threads 1, 2 and 3: positions, velocities, spins, forces,
  *    torques and the exported contact histories (history_field: every touching pair's
- *    tangential and rolling springs by particle id) bit-identical.  A part joined out of
- *    order changes the pair order and with it the sums (round-off, then the trajectories);
- *    a lost or misplaced history changes the forces.
+ *    tangential and rolling springs by particle id) bit-identical; once with the spheres in
+ *    lattice order (worked on in place: the pair list re-sorted by lower particle) and once
+ *    added in a shuffled order (the cell-order buffers, the list in the build's order).  A part joined out of order changes the pair order and with it the sums (round-off,
+ *    then the trajectories): the shuffled run fails then (checked by joining the parts in
+ *    reverse: threads 3 differ); in lattice order it would not, as there a sphere's touching
+ *    pairs with higher-id partners all come from one part.
  * 2. The carrying itself, against a run without rebuilds: two spheres in an oblique frictional
  *    impact (the tangential spring loads through the contact) and a third far away.  When the
  *    third one flies at 50 m/s the lists are rebuilt every ~12 steps (skin 0.3 mm, 15 um a
@@ -53,9 +56,47 @@ static void grab(WearScene *s, Run *out, int with_hist) {
   out->rebuilds = dem_series_last(s, "rebuilds");
 }
 
-/* 1: the jittered lattice of dem_test.h (6^3 spheres, overlapping neighbours, random
- * velocities and spins), walls touching the first layers. */
-static Run lattice(int threads) {
+/* dem_test.h's jittered lattice (n^3 spheres of R x U(0.95, 1.05) at spacing 1.95 R, jitter
+ * 0.05 R, velocities U(-0.5, 0.5) m/s, spins U(-100, 100) rad/s), the spheres added in an
+ * order shuffled by the same LCG: far from spatial, so that the pair pass goes through the
+ * cell-order buffers and the pair list keeps the order the cells were scanned in. */
+static void shuffled_lattice(WearScene *s, int n, double rho, uint64_t *lcg) {
+  const int m = n * n * n;
+  double *q = malloc((size_t)m * 10 * sizeof *q); /* x, y, z, r, v, w per sphere */
+  const double h = 1.95 * R;
+  int at = 0;
+  for (int i = 0; i < n; i++)
+    for (int j = 0; j < n; j++)
+      for (int k = 0; k < n; k++, at++) {
+        double *o = q + 10 * at;
+        o[3] = R * (0.95 + 0.1 * dem_urand(lcg));
+        o[0] = i * h + 0.05 * R * dem_urand(lcg);
+        o[1] = j * h + 0.05 * R * dem_urand(lcg);
+        o[2] = k * h + 0.05 * R * dem_urand(lcg);
+        for (int c = 0; c < 6; c++)
+          o[4 + c] = c < 3 ? dem_urand(lcg) - 0.5 : 200 * (dem_urand(lcg) - 0.5);
+      }
+  for (int a = m - 1; a > 0; a--) { /* Fisher-Yates */
+    int b = (int)(dem_urand(lcg) * (a + 1));
+    for (int c = 0; c < 10; c++) {
+      double t = q[10 * a + c];
+      q[10 * a + c] = q[10 * b + c];
+      q[10 * b + c] = t;
+    }
+  }
+  for (int a = 0; a < m; a++) {
+    const double *o = q + 10 * a;
+    dem_add(s, o[0], o[1], o[2], o[3], rho, o[4], o[5], o[6]);
+    double *om = dem_arr(s, WEAR_P_OMEGA);
+    memcpy(om + 3 * a, o + 7, 3 * sizeof(double));
+  }
+  free(q);
+}
+
+/* 1: a jittered lattice of 8^3 spheres (overlapping neighbours, random velocities and spins),
+ * in lattice order (spatially sorted: worked on in place) or shuffled; walls touching the
+ * first layers. */
+static Run lattice(int threads, int shuffled) {
   WearCtx *ctx = dem_ctx();
   uint64_t lcg = 97531;
   WearEffect *eff;
@@ -69,7 +110,10 @@ static Run lattice(int threads) {
   CHECK_OK(ctx, wear_effect_set_real(eff, "skin", 0.05));
   CHECK_OK(ctx, wear_effect_set_string(eff, "history_field", "contact_history"));
   wear_effect_set_real(eff, "duration", 400 * DT);
-  dem_jittered_lattice(s, 6, R, RHO, &lcg);
+  if (shuffled)
+    shuffled_lattice(s, 8, RHO, &lcg);
+  else
+    dem_jittered_lattice(s, 8, R, RHO, &lcg);
   CHECK_OK(ctx, wear_scene_setup(s));
   CHECK_OK(ctx, wear_scene_run(s, 3));
   Run out;
@@ -124,13 +168,14 @@ static void run_free(Run *r) {
 
 int main(void) {
   setenv("OMP_WAIT_POLICY", "passive", 0);
-  /* 1: threads 1, 2, 3 over many rebuilds */
-  Run ref = lattice(1);
+  /* 1: threads 1, 2, 3 over many rebuilds, in place and through the cell-order buffers */
+  for (int shuffled = 0; shuffled <= 1; shuffled++) {
+  Run ref = lattice(1, shuffled);
   for (int t = 2; t <= 3; t++) {
-    Run r = lattice(t);
+    Run r = lattice(t, shuffled);
     CHECK(r.n == ref.n);
     char what[64];
-    snprintf(what, sizeof what, "lattice, threads %d vs 1", t);
+    snprintf(what, sizeof what, "lattice%s, threads %d vs 1", shuffled ? " (shuffled)" : "", t);
     int same = same_arrays(&ref, &r, ref.n, what);
     int hist = r.nh == ref.nh && !memcmp(r.hist, ref.hist, (size_t)r.nh * sizeof *r.hist);
     printf(", histories (%lld values) %s; %g / %g rebuilds in 1200 steps\n", (long long)r.nh,
@@ -143,6 +188,7 @@ int main(void) {
   CHECK(ref.rebuilds >= 40);
   CHECK(ref.nh > 0);
   run_free(&ref);
+  }
   /* 2: carried histories against no rebuild (A and B: the first 2 particles) */
   for (int t = 1; t <= 2; t++) {
     Run still = oblique(t, 0), flying = oblique(t, 50);
