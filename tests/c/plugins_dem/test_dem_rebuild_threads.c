@@ -8,16 +8,18 @@
  *    torques and the exported contact histories (history_field: every touching pair's
  *    tangential and rolling springs by particle id) bit-identical; once with the spheres in
  *    lattice order (worked on in place: the pair list re-sorted by lower particle) and once
- *    added in a shuffled order (the cell-order buffers, the list in the build's order).  A part joined out of order changes the pair order and with it the sums (round-off,
- *    then the trajectories): the shuffled run fails then (checked by joining the parts in
+ *    added in a shuffled order (the cell-order buffers, the list in the build's order).  A
+ *    part joined out of order changes the pair order and with it the sums (round-off, then
+ *    the trajectories): the shuffled run fails then (checked by joining the parts in
  *    reverse: threads 3 differ); in lattice order it would not, as there a sphere's touching
  *    pairs with higher-id partners all come from one part.
  * 2. The carrying itself, against a run without rebuilds: two spheres in an oblique frictional
  *    impact (the tangential spring loads through the contact) and a third far away.  When the
  *    third one flies at 50 m/s the lists are rebuilt every ~12 steps (skin 0.3 mm, 15 um a
- *    step); at rest, never (the first build only).  The pair list is the same single pair either way, so the two spheres must
- *    come out bit for bit the same, for threads 1 and 2: a history dropped, zeroed or taken
- *    from another pair at a rebuild changes their tangential force and fails it. */
+ *    step); at rest, never (the first build only).  The pair list is the same single pair
+ *    either way, so the two spheres must come out bit for bit the same, for threads 1 and 2:
+ *    a history dropped, zeroed or taken from another pair at a rebuild changes their
+ *    tangential force and fails it (checked by halving a carried spring: x, v, w differ). */
 #include <stdint.h>
 #include <stdlib.h>
 
