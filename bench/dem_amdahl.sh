@@ -30,9 +30,10 @@ for scene in bed tool; do
     | awk -v sc="$scene" '
     # parallel with threads > 1: the pair pass, the walls pass and what they call, the kicks
     # and the drift (the serial loop calls dem_kick, dem_drift; need_rebuild, where it is not
-    # inlined into dem_step, whose own samples count as serial, and its fmax); a call through
+    # inlined into dem_step, whose own samples count as serial, and its fmax); the pair list
+    # of a rebuild and its carried histories (built by the team, ranges of cells); a call through
     # the PLT counts as its function; the names of older builds kept
-    function par(f) { return f ~ /^(pairs_serial|pairs_threaded|pairs_whole|pairs_team|block_pairs|pair_force|dem_hertz|dem_hertz_inline|dem_rolling|dem_rolling_epsd|walls_range|walls_pass|walls_serial|walls_team|planes_of|surfaces_of|wall_contact|dem_mesh_hits|wear_closest_point_triangle|hist_seek|dem_hist_push_r|dem_hist_reserve|dem_forces|dem_forces_team|hit_before|dem_kick|dem_drift|dem_kick_range|dem_kick_drift_range|need_rebuild|__fmax)$/ }
+    function par(f) { return f ~ /^(pairs_serial|pairs_threaded|pairs_whole|pairs_team|block_pairs|pair_force|dem_hertz|dem_hertz_inline|dem_rolling|dem_rolling_epsd|walls_range|walls_pass|walls_serial|walls_team|planes_of|surfaces_of|wall_contact|dem_mesh_hits|wear_closest_point_triangle|hist_seek|dem_hist_push_r|dem_hist_reserve|dem_forces|dem_forces_team|hit_before|dem_kick|dem_drift|dem_kick_range|dem_kick_drift_range|need_rebuild|__fmax|dem_pairs_build|dem_pairs_build_cells|maybe_pair|pairs_push|dem_pairs_carry)$/ }
     # the set-up and the final contact count of the bench (not part of a step)
     function setup(f) { return f ~ /(read_bed|coordination|strto|scanf|_IO_|round_and_return|str_to_mpn|mpn_|____strtod|__GI_|fgets|getc|main|memchr|strchr|wear_particles_add|_dl_|do_lookup|check_match)/ }
     $1 ~ /%$/ { p = $1 + 0; f = $3; sub(/\..*/, "", f); sub(/@plt$/, "", f); if ($2 == "[k]") f = "kernel"; if (setup(f)) next; tot += p; if (par(f)) pp += p; else { sp += p; ser[f] += p } }

@@ -606,8 +606,10 @@ static void advance_to(DemState *s, double t) {
  *      displacement; barrier 1 (the rebuild check needs every particle);
  *   2. every thread takes the max over the threads (the same answer on each); one thread sets
  *      the clock, swaps x_next in (nobody reads the surfaces until barrier 2) and joins the
- *      last evaluation's wall histories and tool contacts; on a rebuild it rebuilds while the
- *      others wait (every ~100 sub-steps);
+ *      last evaluation's wall histories and tool contacts; on a rebuild (every ~70 sub-steps
+ *      with the peer's tool) it sets the histories aside and builds the cells, then every
+ *      thread builds the pairs of its range of cells (rebuild_part; two barriers and a join),
+ *      and one thread the surfaces' candidates and the cell order while the others wait;
  *   3. dem_forces_team: the cross pairs (barrier 2), then each thread its block and the walls
  *      of its range (plus a barrier for the gather when the caller's order is not local, and
  *      one after the blocks when they are not the ranges);

@@ -234,7 +234,7 @@ typedef struct DemFast {
   /* Measured re-balance (in place, aligned): each thread's CPU time on its own range (block
    * pairs, walls, both kicks, drift) since the blocks were cut, 8 doubles apart (a cache line
    * each), and the cut they were measured on; blocks_build cuts the next blocks at equal
-   * measured cost (dem_forces_range_cost). */
+   * measured cost (dem_forces_range_begin / _end, blocks_measured). */
   double *tcost;         /* 8 per thread */
   int64_t *tcost_bp;     /* nblk + 1: the blocks the times belong to */
   int tcost_nblk;        /* 0: no measurement */
