@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "dem.h"
+#include "phase_timers.h"
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -99,6 +100,7 @@ static void state_free(void *p) {
   DemState *s = p;
   if (!s)
     return;
+  DEM_PT_REPORT();
   free(s->pair);
   free(s->planes);
   free(s->acc.tri_impulse);
@@ -112,6 +114,11 @@ static void state_free(void *p) {
   dem_forces_free(s);
   dem_cells_free(&s->cells);
   dem_pairs_free(&s->pairs);
+  free(s->keep_start);
+  for (int t = 0; t < s->npart; t++)
+    dem_pairs_free(&s->pair_part[t]);
+  free(s->pair_part);
+  free(s->pair_cut);
   dem_mesh_candidates_free(&s->mc);
   free(s->x_ref);
   dem_hist_free(&s->hist_pp);
@@ -345,8 +352,21 @@ static int dem_setup(WearEffect *e, void *state, WearScene *scene) {
   return WEAR_OK;
 }
 
-static int rebuild(DemState *s, const DemArrays *a, const double *xb, double tb, int keep_hist) {
-  if (!keep_hist && dem_hist_from_pairs(&s->hist_pp, &s->pairs, a->id))
+/* A neighbour-list build from the positions xb at time tb, in three parts (rebuild; the
+ * threaded loop runs the middle one on every thread): the histories set aside and the cells
+ * (rebuild_start), the pair list with its histories, the surfaces' candidates (rebuild_end).
+ * keep_hist: the histories by id are in hist_pp already (the particles changed, or a
+ * restart); else the particles are those of the current list and its histories are carried
+ * by index (*by_index). */
+static int rebuild_start(DemState *s, const DemArrays *a, const double *xb, double tb,
+                         int keep_hist, int *by_index_out) {
+  DEM_PT(DEM_PT_RB_HIST);
+  const int by_index = !keep_hist && s->n_ref == a->n;
+  *by_index_out = by_index;
+  if (by_index) {
+    if (dem_pairs_keep(&s->hist_pp, &s->keep_start, &s->cap_keep_start, &s->pairs, a->n))
+      return WEAR_ERR_MEMORY;
+  } else if (!keep_hist && dem_hist_from_pairs(&s->hist_pp, &s->pairs, a->id))
     return WEAR_ERR_MEMORY;
   if (a->n > s->cap_ref) {
     double *g = realloc(s->x_ref, (size_t)a->n * 3 * sizeof *g);
@@ -359,15 +379,18 @@ static int rebuild(DemState *s, const DemArrays *a, const double *xb, double tb,
     memmove(s->x_ref, xb, (size_t)a->n * 3 * sizeof *xb);
   s->n_ref = a->n;
   s->t_ref = tb;
+  DEM_PT(DEM_PT_RB_CELLS);
   double rmax = 0;
   for (int64_t i = 0; i < a->n; i++)
     rmax = fmax(rmax, a->r[i]);
   if (dem_cells_build(&s->cells, a->n, s->x_ref, 2 * rmax + s->skin))
     return WEAR_ERR_MEMORY;
-  if (dem_pairs_build(&s->pairs, &s->cells, a->n, s->x_ref, a->r, a->id, s->skin))
-    return WEAR_ERR_MEMORY;
-  dem_hist_to_pairs(&s->hist_pp, &s->pairs, a->id);
+  return WEAR_OK;
+}
+
+static int rebuild_end(DemState *s, const DemArrays *a, double tb) {
   s->hist_pp.n = 0;
+  DEM_PT(DEM_PT_RB_MESH);
   if (s->nsurf) {
     if (dem_surfaces_update(s, tb))
       return WEAR_ERR_ARGUMENT;
@@ -380,6 +403,74 @@ static int rebuild(DemState *s, const DemArrays *a, const double *xb, double tb,
       return WEAR_ERR_ARGUMENT;
   }
   s->rebuilds++;
+  return WEAR_OK;
+}
+
+static int rebuild(DemState *s, const DemArrays *a, const double *xb, double tb, int keep_hist) {
+  int by_index;
+  if (rebuild_start(s, a, xb, tb, keep_hist, &by_index))
+    return WEAR_ERR_MEMORY;
+  DEM_PT(DEM_PT_RB_PAIRS);
+  if (dem_pairs_build(&s->pairs, &s->cells, a->n, s->x_ref, a->r, a->id, s->skin))
+    return WEAR_ERR_MEMORY;
+  DEM_PT(DEM_PT_RB_HTOP);
+  if (by_index)
+    dem_pairs_carry(&s->pairs, &s->hist_pp, s->keep_start, 0, s->pairs.n);
+  else
+    dem_hist_to_pairs(&s->hist_pp, &s->pairs, a->id);
+  return rebuild_end(s, a, tb);
+}
+
+/* threads > 1, in the parallel loop: the middle part of a rebuild, by every thread of the team
+ * on its range of cells (rebuild_split, by one thread before): its pairs with their carried
+ * histories, thread 0 straight into the list, the others into their own buffers (kept from
+ * rebuild to rebuild: no allocation in the common case) that rebuild_join copies behind in
+ * thread order, which is the serial list.  Returns the thread's error. */
+static int rebuild_split(DemState *s, int nt) {
+  if (s->npart < nt) {
+    DemPairs *g = realloc(s->pair_part, (size_t)nt * sizeof *g);
+    if (!g)
+      return WEAR_ERR_MEMORY;
+    memset(g + s->npart, 0, (size_t)(nt - s->npart) * sizeof *g);
+    s->pair_part = g;
+    int64_t *c = realloc(s->pair_cut, (size_t)(nt + 1) * sizeof *c);
+    if (!c)
+      return WEAR_ERR_MEMORY;
+    s->pair_cut = c;
+    s->npart = nt;
+  }
+  s->pairs.n = 0;
+  s->pairs.version++;
+  return dem_cells_split(&s->cells, s->n_ref, nt, s->pair_cut);
+}
+
+static int rebuild_part(DemState *s, const DemArrays *a, int t) {
+  DemPairs *P = t == 0 ? &s->pairs : &s->pair_part[t];
+  /* built in a copy on this thread's stack: the list's count changes at every pair, and in
+   * the state it shares a cache line with what the other threads read (the cells), which
+   * made two threads together as slow as one (false sharing) */
+  DemPairs L = *P;
+  if (t > 0)
+    L.n = 0;
+  const DemCells cells = s->cells;
+  int rc = dem_pairs_build_cells(&L, &cells, s->pair_cut[t], s->pair_cut[t + 1], s->x_ref, a->r,
+                                 a->id, s->skin);
+  if (!rc)
+    dem_pairs_carry(&L, &s->hist_pp, s->keep_start, 0, L.n);
+  *P = L;
+  return rc;
+}
+
+/* One thread, after every part: room for the whole list; *at: where each part goes. */
+static int rebuild_join(DemState *s, int nt, int64_t *at) {
+  int64_t total = s->pairs.n;
+  for (int t = 1; t < nt; t++) {
+    at[t] = total;
+    total += s->pair_part[t].n;
+  }
+  if (dem_pairs_reserve(&s->pairs, total))
+    return WEAR_ERR_MEMORY;
+  s->pairs.n = total;
   return WEAR_OK;
 }
 
@@ -515,8 +606,10 @@ static void advance_to(DemState *s, double t) {
  *      displacement; barrier 1 (the rebuild check needs every particle);
  *   2. every thread takes the max over the threads (the same answer on each); one thread sets
  *      the clock, swaps x_next in (nobody reads the surfaces until barrier 2) and joins the
- *      last evaluation's wall histories and tool contacts; on a rebuild it rebuilds while the
- *      others wait (every ~100 sub-steps);
+ *      last evaluation's wall histories and tool contacts; on a rebuild (every ~70 sub-steps
+ *      with the peer's tool) it sets the histories aside and builds the cells, then every
+ *      thread builds the pairs of its range of cells (rebuild_part; two barriers and a join),
+ *      and one thread the surfaces' candidates and the cell order while the others wait;
  *   3. dem_forces_team: the cross pairs (barrier 2), then each thread its block and the walls
  *      of its range (plus a barrier for the gather when the caller's order is not local, and
  *      one after the blocks when they are not the ranges);
@@ -531,10 +624,14 @@ static int substeps_team(WearEffect *e, DemState *s, DemArrays *a, int64_t nsub,
   const int T = s->threads, accumulate = s->tool >= 0;
   const uint8_t *asleep = s->sleep.n ? s->sleep.flag : NULL;
   double *part = calloc((size_t)T * 8, sizeof *part); /* per thread, a cache line apart */
-  if (!part || dem_forces_prepare(s, a)) {
+  /* a threaded rebuild: where each thread's part of the pair list goes, then its error */
+  int64_t *part_at = calloc((size_t)T * 2, sizeof *part_at);
+  if (!part || !part_at || dem_forces_prepare(s, a)) {
     free(part);
+    free(part_at);
     return wear_effect_error(e, WEAR_ERR_MEMORY, "out of memory in the force loop");
   }
+  int rb_team = 0; /* the rebuild's pair list is made by the team (set by one thread) */
   int rc_surf = 0, rc_rebuild = 0, rc_check = 0;
   /* the join's error, by the parity of the sub-step that joins: the join after barrier 1 of
    * sub-step k writes rc_join[k & 1] while the others may still be reading rc_join[(k - 1) &
@@ -555,39 +652,99 @@ static int substeps_team(WearEffect *e, DemState *s, DemArrays *a, int64_t nsub,
       dem_forces_range(s, t, nt, a->n, &i0, &i1);
 #pragma omp single nowait
       {
+        DEM_PT(DEM_PT_SURF_NEXT);
         t_next = t0 + (double)(k + 1) * dt;
         for (int q = 0; q < s->nsurf; q++)
           if (wear_surface_positions(s->surfs[q].s, t_next, s->surfs[q].x_next) != WEAR_OK)
             rc_surf = 1;
         ds2 = surface_shift2_next(s);
       }
+      DEM_PT(DEM_PT_KICKDRIFT);
+      dem_forces_range_begin(s, t, nt);
       part[8 * t] = dem_kick_drift_range(i0, i1, a->x, a->v, a->w, a->f, a->t, a->m, a->r,
                                          0.5 * dt, dt, s->x_ref);
+      dem_forces_range_end(s, t, nt);
+      DEM_PT(DEM_PT_WAIT1);
 #pragma omp barrier
+      DEM_PT_SYNC();
+      DEM_PT(DEM_PT_OTHER);
       if (rc_surf || rc_join[(k - 1) & 1]) /* the same on every thread: all leave together */
         break;
       double dp2 = 0;
       for (int q = 0; q < nt; q++)
         dp2 = fmax(dp2, part[8 * q]);
       if (rebuild_due(s, dp2, ds2)) {
+        DEM_PT(DEM_PT_WAIT_RB);
 #pragma omp single
         {
+          DEM_PT(DEM_PT_JOIN);
+          DEM_PT_SUBSTEP(1);
           advance_to(s, t_next);
           if (pending)
             rc_join[k & 1] = dem_forces_join(s, accumulate, dt);
           if (!rc_join[k & 1] && pending && s->sleep.n)
             rc_join[k & 1] = dem_sleep_keep_walls(s);
-          if (!rc_join[k & 1])
-            rc_rebuild = rebuild(s, a, a->x, s->time, 0);
+          rb_team = 0;
+          if (!rc_join[k & 1]) {
+            int by_index;
+            rc_rebuild = rebuild_start(s, a, a->x, s->time, 0, &by_index);
+            if (!rc_rebuild && by_index) {
+              rc_rebuild = rebuild_split(s, nt);
+              rb_team = !rc_rebuild;
+            } else if (!rc_rebuild) { /* not met in this loop: by id, on this thread */
+              DEM_PT(DEM_PT_RB_PAIRS);
+              if (dem_pairs_build(&s->pairs, &s->cells, a->n, s->x_ref, a->r, a->id, s->skin))
+                rc_rebuild = WEAR_ERR_MEMORY;
+              else
+                dem_hist_to_pairs(&s->hist_pp, &s->pairs, a->id);
+            }
+          }
+          DEM_PT(DEM_PT_WAIT_RB);
+        }
+        DEM_PT_SYNC();
+        if (rb_team) { /* the pair list by all (rebuild_part), joined in thread order */
+          DEM_PT(DEM_PT_RB_PAIRS);
+          part_at[T + t] = rebuild_part(s, a, t);
+          DEM_PT(DEM_PT_WAIT_RB);
+#pragma omp barrier
+          DEM_PT_SYNC();
+#pragma omp single
+          {
+            DEM_PT(DEM_PT_RB_PAIRS);
+            for (int q = 0; q < nt; q++)
+              if (part_at[T + q])
+                rc_rebuild = WEAR_ERR_MEMORY;
+            if (!rc_rebuild)
+              rc_rebuild = rebuild_join(s, nt, part_at);
+            DEM_PT(DEM_PT_WAIT_RB);
+          }
+          DEM_PT_SYNC();
+          DEM_PT(DEM_PT_RB_PAIRS);
+          if (!rc_rebuild && t > 0)
+            dem_pairs_append(&s->pairs, part_at[t], &s->pair_part[t]);
+          DEM_PT(DEM_PT_WAIT_RB);
+#pragma omp barrier
+          DEM_PT_SYNC();
+        }
+#pragma omp single
+        {
+          if (!rc_join[k & 1] && !rc_rebuild)
+            rc_rebuild = rebuild_end(s, a, s->time);
+          DEM_PT(DEM_PT_RB_PREP);
           if (!rc_join[k & 1] && !rc_rebuild)
             rc_rebuild = dem_forces_prepare(s, a);
           s->steps++; /* counted as the serial loop does, before this step's check */
+          DEM_PT(DEM_PT_WAIT_RB);
         }
+        DEM_PT_SYNC();
+        DEM_PT(DEM_PT_OTHER);
         if (rc_rebuild || rc_join[k & 1])
           break;
       } else {
 #pragma omp single nowait
         {
+          DEM_PT(DEM_PT_JOIN);
+          DEM_PT_SUBSTEP(0);
           advance_to(s, t_next);
           if (pending)
             rc_join[k & 1] = dem_forces_join(s, accumulate, dt);
@@ -597,27 +754,37 @@ static int substeps_team(WearEffect *e, DemState *s, DemArrays *a, int64_t nsub,
         }
       }
       dem_forces_team(s, a, dt, accumulate);
+      DEM_PT(DEM_PT_KICK);
       dem_forces_range(s, t, nt, a->n, &i0, &i1); /* a rebuild may have moved it */
       dem_kick_range(i0, i1, a->v, a->w, a->f, a->t, a->m, a->r, 0.5 * dt, asleep);
+      dem_forces_range_end(s, t, nt); /* begun by dem_forces_team */
       pending = 1;
       if ((k & 63) == 63 || k == nsub - 1) {
+        DEM_PT(DEM_PT_WAIT3);
 #pragma omp barrier
+        DEM_PT_SYNC();
 #pragma omp single
         {
+          DEM_PT(DEM_PT_CHECK);
           if (!rc_join[k & 1]) /* keep an error of the join after barrier 1 */
             rc_join[k & 1] = dem_forces_join(s, accumulate, dt);
           if (!rc_join[k & 1] && s->sleep.n)
             rc_join[k & 1] = dem_sleep_keep_walls(s);
           if (!rc_join[k & 1])
             rc_check = nonfinite(e, s, a);
+          DEM_PT(DEM_PT_WAIT3);
         }
+        DEM_PT_SYNC();
+        DEM_PT(DEM_PT_OTHER);
         pending = 0;
         if (rc_check || rc_join[k & 1])
           break;
       }
     }
+    DEM_PT(DEM_PT_OTHER);
   }
   free(part);
+  free(part_at);
   if (rc_surf)
     return wear_effect_error(e, WEAR_ERR_ARGUMENT, "surface positions failed");
   if (rc_rebuild)
@@ -693,7 +860,9 @@ static int dem_step(WearEffect *e, void *state, WearScene *scene, double *advanc
   s->acc.contacts = 0;
   for (int k = 0; k < s->nsurf; k++) /* the motion may be changed between outer steps */
     wear_surface_get_motion(s->surfs[k].s, s->surfs[k].v, s->surfs[k].w, s->surfs[k].origin);
-  s->sleep.distance = wear_effect_real(e, "sleep_distance"); /* may change between steps */
+  /* the sleep settings cannot change after setup (the core refuses a parameter set then);
+   * read here, next to their use, as the step reads its other parameters */
+  s->sleep.distance = wear_effect_real(e, "sleep_distance");
   s->sleep.speed = wear_effect_real(e, "sleep_speed");
   s->sleep.wake = wear_effect_real(e, "wake_speed");
   s->sleep.hold = wear_effect_real(e, "hold_distance");
@@ -714,19 +883,26 @@ static int dem_step(WearEffect *e, void *state, WearScene *scene, double *advanc
       return rc;
   }
   for (int64_t k = 0; k < nsub && s->threads == 1; k++) { /* serial: no OpenMP call */
+    DEM_PT(DEM_PT_KICKDRIFT);
     dem_kick(a.n, a.v, a.w, a.f, a.t, a.m, a.r, 0.5 * dt);
     dem_drift(a.n, a.x, a.v, dt);
     s->time = t0 + (double)(k + 1) * dt;
+    DEM_PT(DEM_PT_SURF_NEXT);
     if (s->nsurf && dem_surfaces_update(s, s->time))
       return wear_effect_error(e, WEAR_ERR_ARGUMENT, "surface positions failed");
-    if (need_rebuild(s, &a)) {
+    DEM_PT(DEM_PT_CHECK);
+    const int due = need_rebuild(s, &a);
+    DEM_PT_SUBSTEP(due);
+    if (due) {
       rc = rebuild(s, &a, a.x, s->time, 0);
       if (rc)
         return wear_effect_error(e, rc, "out of memory rebuilding the neighbour lists");
+      DEM_PT(DEM_PT_RB_PREP);
     }
     rc = dem_forces(s, &a, dt, s->tool >= 0, dt);
     if (rc)
       return wear_effect_error(e, rc, "out of memory in the force loop");
+    DEM_PT(DEM_PT_KICK);
     if (s->sleep.n) {
       dem_sleep_hold(s, &a);
       if (dem_sleep_keep_walls(s))
@@ -736,11 +912,13 @@ static int dem_step(WearEffect *e, void *state, WearScene *scene, double *advanc
     dem_kick(a.n, a.v, a.w, a.f, a.t, a.m, a.r, 0.5 * dt);
     s->steps++;
     if ((k & 63) == 63 || k == nsub - 1) {
+      DEM_PT(DEM_PT_CHECK);
       rc = nonfinite(e, s, &a);
       if (rc)
         return rc;
     }
   }
+  DEM_PT(DEM_PT_OTHER);
   s->time = t0 + duration;
   *advance = duration;
   if (dem_sleep_keep_touches(&s->sleep, &a))
