@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
-"""Seed 001's conventional sweep (CS) at 60 mm depth and 1, 1.5, 2, 3 m/s: draft (TR) and
-contact count (CNSP) against the seed's EDEM results, with coarse-grained soil in a moving
-window.
+"""Seed 001's conventional sweep (CS) at 60 mm depth and 1, 1.5, 2, 3 m/s: draft (TR),
+contact count (CNSP) and Archard wear (AW: tool_pass's test-zone sums of F_n x slip per
+triangle, W = 0.8e-12 m^2/N) against the seed's EDEM results, with coarse-grained soil in a
+moving window.
 
 The sweep is data/tools/sweep_cs.toml (span 250 mm, chord 80 mm, 6 mm plate, flat), its
 surface made once by bench/dem_sweep_mesh.py (needs the CGAL geometry plugin; this script does
