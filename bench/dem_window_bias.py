@@ -268,6 +268,7 @@ def analyse():
                 cpu = np.mean([float(r["cpu_s"]) for r in mine])
                 print(f"| {label} − {ref_label} | {zone} | {len(mine)} | {line[0]} | {line[1]} "
                       f"| {ps:.0%} | {aw:.0%} | {cpu:.0f} |")
+    combined = all_sources(rows, full)
     print("\nper source (zone B, 8 ms block errors):")
     for seed in sorted({r["seed"] for r in rows}, key=int):
         for r in rows:
@@ -293,6 +294,51 @@ def analyse():
                            ylabel="% of the full bin (± stated error)"))
     dem_svg.write(os.path.join(DOCS, "dem_window_bias.svg"), panels + profile_panels)
     print("wrote docs/dem_window_bias.svg")
+
+
+def all_sources(rows, full):
+    """Every source at once: the sources with a full bin here in zone B (8 ms block errors),
+    and seeds 11, 13 and 14, whose full bins (1 ms steps, no sleeping) are the rows of
+    docs/dem_window_histories.csv, on its middle third (117-237 mm) with its 4 ms block errors
+    (this bench's runs reproduce that file's window rows bit for bit).  Weighted by the
+    inverse variances."""
+    path = os.path.join(DOCS, "dem_window_histories.csv")
+    old = {r["seed"]: r for r in read(path) if r["label"] == "full bin"
+           and r["travel_mm"] == "360" and r["seed"] not in full} if os.path.exists(path) else {}
+    out = {}
+    print("\n| run − full bin, all sources | sources (zone B + middle third) | draft: weighted "
+          "difference (N) | % | σ | CNSP: difference | % | σ |\n|---|---|---|---|---|---|---|---|")
+    for label in RUNS:
+        if label == "full bin":
+            continue
+        line, n = [], ""
+        for q, oq, oe in (("draft", "draft_N", "draft_err_blocks_N"),
+                          ("cnsp", "contacts", "contacts_err_blocks")):
+            d = []
+            for r in rows:
+                if r["label"] != label:
+                    continue
+                if r["seed"] in full:
+                    f = full[r["seed"]]
+                    d.append((float(r[f"{q}_B"]) - float(f[f"{q}_B"]),
+                              math.hypot(float(r[f"{q}_B_err8"]), float(f[f"{q}_B_err8"])),
+                              float(f[f"{q}_B"]), "B"))
+                elif r["seed"] in old:
+                    f = old[r["seed"]]
+                    d.append((float(r[f"{q}_thirds"]) - float(f[oq]),
+                              math.hypot(float(r[f"{q}_A_err4"]), float(f[oe])), float(f[oq]), "3"))
+            if not d:
+                break
+            w = np.array([1 / v[1] ** 2 for v in d])
+            m = float(np.sum(w * [v[0] for v in d]) / w.sum())
+            e = float(1 / math.sqrt(w.sum()))
+            base = float(np.mean([v[2] for v in d]))
+            out[(label, q)] = (m, e, base, len(d))
+            n = f"{sum(v[3] == 'B' for v in d)} + {sum(v[3] == '3' for v in d)}"
+            line.append(f"{m:+.3f} ± {e:.3f} | {m / base:+.1%} | {m / e:+.1f}")
+        if len(line) == 2:
+            print(f"| {label} | {n} | {line[0]} | {line[1]} |")
+    return out
 
 
 def profiles(full):
