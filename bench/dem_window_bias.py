@@ -152,6 +152,10 @@ def zone_stats(r, zone):
     return out
 
 
+class SourceFailed(Exception):
+    pass
+
+
 def source_path(seed):
     return os.path.join(tempfile.gettempdir(), f"dem_window_hist{seed}_{BIN[0]:g}.h5")
 
@@ -160,12 +164,21 @@ def make_source(seed):
     """The 120 mm source bin of a seed (soil_bin is deterministic: one made before is
     reused); written to a temporary name first, so a second process never reads half a file."""
     path = source_path(seed)
-    while "--wait-sources" in sys.argv and not os.path.exists(path):
+    failed = path + ".failed"  # soil_bin could not make this seed's bin (message inside)
+    while "--wait-sources" in sys.argv and not os.path.exists(path) \
+            and not os.path.exists(failed):
         time.sleep(5)  # another process of this bench is making it
+    if os.path.exists(failed):
+        raise SourceFailed(open(failed).read())
     if not os.path.exists(path):
         tmp = path + f".{os.getpid()}.part.h5"
         cpu = time.process_time()
-        b = dem.soil_bin(BIN, seed=seed, path=tmp)
+        try:
+            b = dem.soil_bin(BIN, seed=seed, path=tmp)
+        except Exception as e:
+            with open(failed, "w") as f:
+                f.write(f"seed {seed}: {e}")
+            raise SourceFailed(f"seed {seed}: {e}")
         os.replace(tmp, path)
         print(f"source bin seed {seed}: {b}, {time.process_time() - cpu:.0f} s CPU", flush=True)
     return path
@@ -391,5 +404,8 @@ if __name__ == "__main__":
         if label not in RUNS:
             sys.exit(f"--runs: {label!r} is not one of {list(RUNS)}")
     for seed in [int(s) for s in arg("--sources", "15").split(",")]:
-        for label in labels:
-            run(seed, label)
+        try:
+            for label in labels:
+                run(seed, label)
+        except SourceFailed as e:  # e.g. seed 17: the random insertion jammed
+            print("skipped, no source bin:", e, flush=True)
