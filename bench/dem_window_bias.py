@@ -293,18 +293,31 @@ def analyse():
                       f"{r['dropped']} of {r['inserted']}, CPU {float(r['cpu_s']):.0f} s, "
                       f"load {float(r['load']):.1f}")
     profile_panels = profiles(full)
-    panels = []
-    for q, title in (("draft", "draft"), ("cnsp", "CNSP")):
-        series = []
-        for k, label in enumerate(lb for lb in RUNS if lb != "full bin"):
-            pts = [(zi + 0.08 * k, 100 * v[0] / v[3], 100 * v[1] / v[3])
-                   for zi, zone in enumerate(("A", "B"))
-                   for v in [summary.get(("full bin", label, zone, q))] if v]
-            if pts:
-                series.append((label, pts))
-        panels.append(dict(series=series, title=f"{title}: run − full bin, pooled (%)",
-                           xlabel="zone: 0 = A (120-240 mm), 1 = B (100-300 mm)",
-                           ylabel="% of the full bin (± stated error)"))
+    # the plot: per source, the window's draft against the full bin's; each setting against
+    # the window on the same sources (paired); the soil's motion and packing around the tool
+    series = []
+    for kind, name in (("B", "zone B, full bin here"), ("3", "middle third, committed full bin")):
+        pts = [(v[4], v[0], v[1]) for v in combined.get(("window", "draft"), (0,) * 5)[4]
+               if v[3] == kind]
+        if pts:
+            series.append((name, pts))
+    if ("window", "draft") in combined:
+        m, e = combined[("window", "draft")][:2]
+        series.append(("pooled (at x = 10)", [(10, m, e)]))
+    panels = [dict(series=series, title="draft: window − full bin, per source (N)",
+                   xlabel="source seed (10: pooled, inverse-variance weights)",
+                   ylabel="draft difference (N)")]
+    series = []
+    for k, label in enumerate(lb for lb in RUNS if lb.startswith("window, ")):
+        pts = [(zi + 0.1 * k, 100 * v[0] / v[3], 100 * v[1] / v[3])
+               for zi, zone in enumerate(("A", "B"))
+               for v in [summary.get(("window", label, zone, "draft"))] if v]
+        if pts:
+            series.append((label.replace("window, ", "") + f" ({summary[('window', label, 'B', 'draft')][4]} sources)"
+                           if ("window", label, "B", "draft") in summary else label, pts))
+    panels.append(dict(series=series, title="draft: setting − window, same sources (%)",
+                       xlabel="zone: 0 = A (120-240 mm), 1 = B (100-300 mm)",
+                       ylabel="% of the window's draft (± stated error)"))
     dem_svg.write(os.path.join(DOCS, "dem_window_bias.svg"), panels + profile_panels)
     print("wrote docs/dem_window_bias.svg")
 
@@ -335,18 +348,19 @@ def all_sources(rows, full):
                     f = full[r["seed"]]
                     d.append((float(r[f"{q}_B"]) - float(f[f"{q}_B"]),
                               math.hypot(float(r[f"{q}_B_err8"]), float(f[f"{q}_B_err8"])),
-                              float(f[f"{q}_B"]), "B"))
+                              float(f[f"{q}_B"]), "B", int(r["seed"])))
                 elif r["seed"] in old:
                     f = old[r["seed"]]
                     d.append((float(r[f"{q}_thirds"]) - float(f[oq]),
-                              math.hypot(float(r[f"{q}_A_err4"]), float(f[oe])), float(f[oq]), "3"))
+                              math.hypot(float(r[f"{q}_A_err4"]), float(f[oe])), float(f[oq]), "3",
+                              int(r["seed"])))
             if not d:
                 break
             w = np.array([1 / v[1] ** 2 for v in d])
             m = float(np.sum(w * [v[0] for v in d]) / w.sum())
             e = float(1 / math.sqrt(w.sum()))
             base = float(np.mean([v[2] for v in d]))
-            out[(label, q)] = (m, e, base, len(d))
+            out[(label, q)] = (m, e, base, len(d), d)
             n = f"{sum(v[3] == 'B' for v in d)} + {sum(v[3] == '3' for v in d)}"
             line.append(f"{m:+.3f} ± {e:.3f} | {m / base:+.1%} | {m / e:+.1f}")
         if len(line) == 2:
@@ -388,10 +402,17 @@ def profiles(full):
                 if -40 <= u <= 70:
                     txt.append(f"{u:+.1f}: {v.mean():+.4f}±{e:.4f}")
             print(f"  {label} ({len(seeds)} sources): " + ", ".join(txt))
-            if label in ("full bin", "window"):
-                series.append((label if label == "full bin" else "window − full bin", pts))
-        panels.append(dict(series=series, title=title + " around the tool",
-                           xlabel="x − leading edge (mm)", ylabel=title))
+            if q == "moving" and label in ("full bin", "window", "window, ahead 2x"):
+                seeds_pts = [(u, float(np.mean([float(by[(s, label)][u][q]) for s in seeds])), 0)
+                             for u in us]
+                series.append((label, seeds_pts))
+            elif q != "moving" and label in ("window", "window, ahead 2x"):
+                # where both hold soil: the window's ends at 60 mm ahead, 40 mm behind
+                series.append((label + " − full bin", [p for p in pts if -40 < p[0] < 60]))
+        if q in ("phi_cut", "moving"):
+            panels.append(dict(series=series, title=title + (" (difference)" if q != "moving"
+                                                             else "") + ", sources with a full bin",
+                               xlabel="x − leading edge (mm)", ylabel=title))
     return panels
 
 
