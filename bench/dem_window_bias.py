@@ -282,6 +282,20 @@ def analyse():
                 print(f"| {label} − {ref_label} | {zone} | {len(mine)} | {line[0]} | {line[1]} "
                       f"| {ps:.0%} | {aw:.0%} | {cpu:.0f} |")
     combined = all_sources(rows, full)
+    if ("window", "draft") in combined:
+        print("\n| source (seed) | zone | full bin: draft (N), CNSP | window: draft (N), CNSP | "
+              "draft: difference (σ) | CNSP: difference (σ) |\n|---|---|---|---|---|---|")
+        cn = {v[4]: v for v in combined[("window", "cnsp")][4]}
+        for v in sorted(combined[("window", "draft")][4], key=lambda v: v[4]):
+            c = cn[v[4]]
+            zone = "B" if v[3] == "B" else "third (1 ms full bin)"
+            print(f"| {v[4]} | {zone} | {v[2]:.2f}, {c[2]:.1f} | {v[2] + v[0]:.2f}, "
+                  f"{c[2] + c[0]:.1f} | {v[0]:+.2f} ± {v[1]:.2f}, {v[0] / v[2]:+.0%} "
+                  f"({v[0] / v[1]:+.1f}) | {c[0]:+.2f} ± {c[1]:.2f}, {c[0] / c[2]:+.0%} "
+                  f"({c[0] / c[1]:+.1f}) |")
+        d = np.array([v[0] for v in combined[("window", "draft")][4]])
+        print(f"spread of the per-source draft differences: std {d.std(ddof=1):.3f} N, "
+              f"mean {d.mean():+.3f} ± {d.std(ddof=1) / math.sqrt(len(d)):.3f} (spread / √n)")
     print("\nper source (zone B, 8 ms block errors):")
     for seed in sorted({r["seed"] for r in rows}, key=int):
         for r in rows:
@@ -331,6 +345,13 @@ def all_sources(rows, full):
     path = os.path.join(DOCS, "dem_window_histories.csv")
     old = {r["seed"]: r for r in read(path) if r["label"] == "full bin"
            and r["travel_mm"] == "360" and r["seed"] not in full} if os.path.exists(path) else {}
+    for r in read(path) if os.path.exists(path) else []:
+        if r["label"] == "full bin" and r["travel_mm"] == "360" and r["seed"] in full:
+            f = full[r["seed"]]  # the same full bin with 0.5 ms outer steps
+            print(f"seed {r['seed']} full bin, middle third: 1 ms steps {float(r['draft_N']):.3f} ± "
+                  f"{float(r['draft_err_blocks_N']):.3f} N, CNSP {float(r['contacts']):.2f}; 0.5 ms "
+                  f"{float(f['draft_thirds']):.3f} ± {float(f['draft_A_err4']):.3f} N, CNSP "
+                  f"{float(f['cnsp_thirds']):.2f}")
     out = {}
     print("\n| run − full bin, all sources | sources (zone B + middle third) | draft: weighted "
           "difference (N) | % | σ | CNSP: difference | % | σ |\n|---|---|---|---|---|---|---|---|")
