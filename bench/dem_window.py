@@ -21,6 +21,8 @@ usage (from a build tree's environment, see docs/dem.md):
     ... nice -n 10 python bench/dem_window.py --histories --sources 11L,14L --travel 0.36 \
         --runs "window + hold;full bin;full bin, sleep 2 x depth"   # the long comparison
     Why sleeping at 2 x depth lowered CNSP at 120 mm: bench/dem_window_sleep.py.
+    Whether the window itself lowers the draft (many sources, one setting at a time):
+    bench/dem_window_bias.py.
 """
 import csv
 import math
