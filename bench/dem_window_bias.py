@@ -327,8 +327,8 @@ def analyse():
                for zi, zone in enumerate(("A", "B"))
                for v in [summary.get(("window", label, zone, "draft"))] if v]
         if pts:
-            series.append((label.replace("window, ", "") + f" ({summary[('window', label, 'B', 'draft')][4]} sources)"
-                           if ("window", label, "B", "draft") in summary else label, pts))
+            n = summary.get(("window", label, "B", "draft"), (0,) * 5)[4]
+            series.append((label.replace("window, ", "") + f" ({n} sources)", pts))
     panels.append(dict(series=series, title="draft: setting − window, same sources (%)",
                        xlabel="zone: 0 = A (120-240 mm), 1 = B (100-300 mm)",
                        ylabel="% of the window's draft (± stated error)"))
@@ -348,10 +348,10 @@ def all_sources(rows, full):
     for r in read(path) if os.path.exists(path) else []:
         if r["label"] == "full bin" and r["travel_mm"] == "360" and r["seed"] in full:
             f = full[r["seed"]]  # the same full bin with 0.5 ms outer steps
-            print(f"seed {r['seed']} full bin, middle third: 1 ms steps {float(r['draft_N']):.3f} ± "
-                  f"{float(r['draft_err_blocks_N']):.3f} N, CNSP {float(r['contacts']):.2f}; 0.5 ms "
-                  f"{float(f['draft_thirds']):.3f} ± {float(f['draft_A_err4']):.3f} N, CNSP "
-                  f"{float(f['cnsp_thirds']):.2f}")
+            print(f"seed {r['seed']} full bin, middle third: 1 ms steps "
+                  f"{float(r['draft_N']):.3f} ± {float(r['draft_err_blocks_N']):.3f} N, CNSP "
+                  f"{float(r['contacts']):.2f}; 0.5 ms {float(f['draft_thirds']):.3f} ± "
+                  f"{float(f['draft_A_err4']):.3f} N, CNSP {float(f['cnsp_thirds']):.2f}")
     out = {}
     print("\n| run − full bin, all sources | sources (zone B + middle third) | draft: weighted "
           "difference (N) | % | σ | CNSP: difference | % | σ |\n|---|---|---|---|---|---|---|---|")
