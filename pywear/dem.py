@@ -81,14 +81,17 @@ def soil_particle(soil="seed001_soil"):
 
 # ---- insertion ---------------------------------------------------------------------------
 def insert_spheres(lo, hi, count, radius, size_factor=(0.95, 1.05), seed=1, gap=0.0,
-                   max_tries=200, inside=None):
+                   max_tries=2000, inside=None):
     """Random sequential insertion of ``count`` spheres in the box [lo, hi] (m), none
     overlapping another or a face of the box.
 
     Radii are radius * U(size_factor) (uniform, as seed 001 randomises 0.95-1.05); ``gap``
     (m) is kept free between surfaces.  Deterministic for a seed (numpy's PCG64).  Random
-    sequential addition jams near a solid fraction of 0.38 for equal spheres: ask for at
-    most ~0.3 or the insertion fails with RangeError after ``max_tries`` misses per sphere.
+    sequential addition jams near a solid fraction of 0.38 for equal spheres, and well before
+    that a free place gets rare (a few per cent of random tries near 0.3): a sphere that
+    finds none in ``max_tries`` tries stops the insertion with RangeError.  More tries only
+    place the spheres that would have failed: every result that succeeds is the same for any
+    max_tries (the same draws).
     inside: optional callable(p, r) -> bool further restricting where a sphere of radius r
     may sit (e.g. within a pipe).  Returns (positions (count, 3), radii (count,))."""
     where = "insert_spheres"
@@ -101,6 +104,8 @@ def insert_spheres(lo, hi, count, radius, size_factor=(0.95, 1.05), seed=1, gap=
         raise RangeError(f"{where}: size_factor = {size_factor!r}: need 0 < min <= max")
     if not (math.isfinite(gap) and gap >= 0):
         raise RangeError(f"{where}: gap = {gap!r} m: must be >= 0 m")
+    if isinstance(max_tries, bool) or not isinstance(max_tries, (int, np.integer)) or max_tries < 1:
+        raise RangeError(f"{where}: max_tries = {max_tries!r}: must be an integer >= 1")
     rng = np.random.default_rng(seed)
     radii = radius * rng.uniform(fmin, fmax, size=count)
     rmax = radius * fmax
@@ -142,8 +147,10 @@ def insert_spheres(lo, hi, count, radius, size_factor=(0.95, 1.05), seed=1, gap=
             vol = np.prod(hi - lo)
             frac = float(np.sum(4 / 3 * np.pi * radii[:i] ** 3) / vol)
             raise RangeError(f"{where}: could place only {i} of count = {count} spheres in "
-                             f"the box (solid fraction {frac:.3f}; random insertion jams near "
-                             f"0.38): make the box taller or count smaller")
+                             f"the box: sphere {i} found no free place in max_tries = "
+                             f"{max_tries} random tries at solid fraction {frac:.3f} (free "
+                             f"places get rare well before random insertion jams near 0.38): "
+                             f"raise max_tries, make the box taller or count smaller")
     return pos, radii
 
 

@@ -68,6 +68,28 @@ def test_insert_spheres_refuses_what_cannot_be_placed(kw, key):
         dem.insert_spheres(**args)
 
 
+def test_insert_spheres_with_more_tries_places_the_same_spheres_and_more_of_them():
+    # 1 mm spheres in a 16 mm cube at a solid fraction of 0.25 of the box (more of the centres'
+    # smaller box): with the former default of 200 tries a sphere finds no free place before
+    # the end, with the default 2000 all are placed (measured: 200 fails for seeds 1-4, 2000
+    # places all).  A longer search changes nothing that already succeeded (the same draws).
+    # The message names the key to raise.
+    lo, hi = (0, 0, 0), (0.016, 0.016, 0.016)
+    count = int(0.25 * 0.016 ** 3 / (4 / 3 * math.pi * 1e-3 ** 3))
+    with pytest.raises(pywear.RangeError, match=r"max_tries = 200 random tries") as e:
+        dem.insert_spheres(lo, hi, count, 1e-3, (1, 1), seed=3, max_tries=200)
+    placed = int(str(e.value).split("could place only ")[1].split()[0])
+    assert 0 < placed < count
+    x, r = dem.insert_spheres(lo, hi, count, 1e-3, (1, 1), seed=3)
+    assert len(r) == count
+    # the spheres 200 tries could place, asked for alone: identical with 200 and 2000 tries
+    x200, _ = dem.insert_spheres(lo, hi, placed, 1e-3, (1, 1), seed=3, max_tries=200)
+    x2000, _ = dem.insert_spheres(lo, hi, placed, 1e-3, (1, 1), seed=3)
+    assert np.array_equal(x200, x2000)
+    with pytest.raises(pywear.RangeError, match="max_tries"):
+        dem.insert_spheres(lo, hi, 10, 1e-3, max_tries=0)
+
+
 # ---- the soil-bin factory ------------------------------------------------------------------
 @pytest.fixture(scope="module")
 def small_bin(tmp_path_factory):
