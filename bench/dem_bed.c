@@ -28,6 +28,19 @@
 
 #include "wear/wear.h"
 
+/* The 1-minute load average (NaN where /proc/loadavg cannot be read): printed with each run,
+ * since on a shared machine it says what the wall times mean. */
+static double load1(void) {
+  double load = NAN;
+  FILE *la = fopen("/proc/loadavg", "r");
+  if (la) {
+    if (fscanf(la, "%lf", &load) != 1)
+      load = NAN;
+    fclose(la);
+  }
+  return load;
+}
+
 static double wall_now(void) {
   struct timespec t;
   clock_gettime(CLOCK_MONOTONIC, &t);
@@ -380,13 +393,7 @@ static int paired(const Bed *b, const char *rolling, long nsteps, const char *li
       wall[q] += wall_now() - t0;
       cpu[q] += cpu_now() - c0;
     }
-  double load = NAN;
-  FILE *la = fopen("/proc/loadavg", "r");
-  if (la) {
-    if (fscanf(la, "%lf", &load) != 1)
-      load = NAN;
-    fclose(la);
-  }
+  const double load = load1();
   const double steps = (double)(nouter * nwarm);
   for (int q = 0; q < nth; q++) {
     printf("libwear %-5s threads %d atoms %lld  paired  loop %.2f s  cpu %.2f s  %.3e "
@@ -455,13 +462,7 @@ int main(int argc, char **argv) {
       die(ctx, "DEM_BED_DUMP: open/close");
   }
   double z = coordination(b.n, x, wear_particles_array(p, WEAR_P_RADIUS));
-  double load = NAN;
-  FILE *la = fopen("/proc/loadavg", "r");
-  if (la) {
-    if (fscanf(la, "%lf", &load) != 1)
-      load = NAN;
-    fclose(la);
-  }
+  const double load = load1();
   const double steps = (double)(nouter * nwarm);
   printf("libwear %-5s threads %d atoms %lld  Z %.2f  ke %.3e J  loop %.2f s  cpu %.2f s  "
          "%.3e particle-steps/s  mem %.0f B/particle  load1 %.2f",

@@ -107,6 +107,15 @@ static inline void dem_jittered_lattice(WearScene *s, int n, double R, double rh
 }
 
 /* Last row's value of column 'col' (prefix match on "name[") of series 'dem'. */
+/* Three plane walls x, y, z = -0.97 R, normals into the first octant: on a lattice starting at
+ * the origin they touch the first layer of each direction (~3 % overlap). */
+static inline void dem_corner_walls(WearCtx *ctx, WearEffect *eff, double R) {
+  char spec[256];
+  const double w = -0.97 * R;
+  snprintf(spec, sizeof spec, "%g,0,0, 1,0,0; 0,%g,0, 0,1,0; 0,0,%g, 0,0,1", w, w, w);
+  CHECK_OK(ctx, wear_effect_set_string(eff, "walls", spec));
+}
+
 static inline double dem_series_last(WearScene *s, const char *col) {
   int64_t nrows;
   int ncols;

@@ -103,10 +103,7 @@ static Run lattice(int threads, int shuffled) {
   uint64_t lcg = 97531;
   WearEffect *eff;
   WearScene *s = dem_scene(ctx, G, NU, 0.5, 0.5, 0.3, &eff);
-  char spec[256];
-  const double w = -0.97 * R;
-  snprintf(spec, sizeof spec, "%g,0,0, 1,0,0; 0,%g,0, 0,1,0; 0,0,%g, 0,0,1", w, w, w);
-  CHECK_OK(ctx, wear_effect_set_string(eff, "walls", spec));
+  dem_corner_walls(ctx, eff, R);
   CHECK_OK(ctx, wear_effect_set_string(eff, "rolling", "epsd"));
   CHECK_OK(ctx, wear_effect_set_int(eff, "threads", threads));
   CHECK_OK(ctx, wear_effect_set_real(eff, "skin", 0.05));

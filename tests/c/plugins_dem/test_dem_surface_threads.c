@@ -96,10 +96,8 @@ static void run(int threads, Run *o) {
   WearCtx *ctx = dem_ctx();
   WearEffect *eff;
   WearScene *s = dem_scene(ctx, G, NU, 0.6, 0.54, 0.3, &eff);
-  const double h = 1.95 * R, w = -0.97 * R;
-  char spec[256];
-  snprintf(spec, sizeof spec, "%g,0,0, 1,0,0; 0,%g,0, 0,1,0; 0,0,%g, 0,0,1", w, w, w);
-  CHECK_OK(ctx, wear_effect_set_string(eff, "walls", spec));
+  const double h = 1.95 * R;
+  dem_corner_walls(ctx, eff, R);
   wear_effect_set_real(eff, "gravity_z", 0);
   wear_effect_set_string(eff, "rolling", "epsd");
   CHECK_OK(ctx, wear_effect_set_int(eff, "threads", threads));

@@ -20,12 +20,8 @@ static const double G = 1e8, NU = 0.3, RHO = 2550, R = 1.5e-3;
 static WearScene *box(WearCtx *ctx, int n, int threads, int walls, WearEffect **eff) {
   uint64_t lcg = 12345;
   WearScene *s = dem_scene(ctx, G, NU, 0.5, 0.5, 0.3, eff);
-  if (walls) { /* three planes touching the first layer of each direction (~3 % overlap) */
-    char spec[256];
-    const double w = -0.97 * R;
-    snprintf(spec, sizeof spec, "%g,0,0, 1,0,0; 0,%g,0, 0,1,0; 0,0,%g, 0,0,1", w, w, w);
-    CHECK_OK(ctx, wear_effect_set_string(*eff, "walls", spec));
-  }
+  if (walls)
+    dem_corner_walls(ctx, *eff, R);
   wear_effect_set_real(*eff, "gravity_z", 0);
   wear_effect_set_string(*eff, "rolling", "epsd");
   CHECK_OK(ctx, wear_effect_set_int(*eff, "threads", threads));

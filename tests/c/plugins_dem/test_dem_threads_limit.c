@@ -19,10 +19,7 @@ static WearScene *box(WearCtx *ctx, int n, int threads) {
   uint64_t lcg = 2468;
   WearEffect *eff;
   WearScene *s = dem_scene(ctx, G, NU, 0.5, 0.5, 0.3, &eff);
-  char spec[256];
-  const double w = -0.97 * R;
-  snprintf(spec, sizeof spec, "%g,0,0, 1,0,0; 0,%g,0, 0,1,0; 0,0,%g, 0,0,1", w, w, w);
-  CHECK_OK(ctx, wear_effect_set_string(eff, "walls", spec));
+  dem_corner_walls(ctx, eff, R);
   wear_effect_set_string(eff, "rolling", "epsd");
   CHECK_OK(ctx, wear_effect_set_int(eff, "threads", threads));
   wear_effect_set_real(eff, "duration", 400 * 3e-7); /* 400 steps: 3e-7 s is below 15 % of
