@@ -9,17 +9,10 @@ import pytest
 
 import pywear
 from pywear import dem
+from plugin_marks import needs_plugin
 
 
-def _dem_available():
-    try:
-        pywear.registry.info("dem")
-        return True
-    except pywear.WearError:
-        return False
-
-
-needs_dem = pytest.mark.skipif(not _dem_available(), reason="dem plugin not built / on path")
+needs_dem = needs_plugin("dem")
 
 
 # ---- measurements against exact geometry ---------------------------------------------------

@@ -11,17 +11,10 @@ import pytest
 import pywear
 from pywear import dem, materials
 from pywear.errors import ArgumentError, RangeError
+from plugin_marks import needs_plugin
 
 
-def _dem_available():
-    try:
-        pywear.registry.info("dem")
-        return True
-    except pywear.WearError:
-        return False
-
-
-needs_dem = pytest.mark.skipif(not _dem_available(), reason="dem plugin not built / on path")
+needs_dem = needs_plugin("dem")
 
 G = 9.81          # m/s^2, the dem effect's default gravity
 R = 1.5e-3        # m, the sphere

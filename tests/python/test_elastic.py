@@ -6,16 +6,10 @@ import numpy as np
 import pytest
 
 import pywear
+from plugin_marks import needs_plugin
 
 
-def _elastic_available():
-    try:
-        return pywear.registry.info("elastic").built
-    except pywear.WearError:
-        return False
-
-
-pytestmark = pytest.mark.skipif(not _elastic_available(), reason="elastic plugin not built")
+pytestmark = needs_plugin("elastic")
 
 
 def _bar_scene():

@@ -9,17 +9,10 @@ import pytest
 
 import pywear
 from pywear import geometry
+from plugin_marks import needs_plugin
 
 
-def _geometry_built():
-    try:
-        return pywear.registry.info("geometry").built
-    except pywear.WearError:
-        return False
-
-
-needs_plugin = pytest.mark.skipif(not _geometry_built(),
-                                  reason="the geometry plugin is not built or not on the path")
+needs_geometry = needs_plugin("geometry")
 
 # the plugin's chisel defaults (docs/geometry.md)
 L, W, T, LN, WN, LT, D, N = 0.25, 0.05, 0.012, 0.04, 0.03, 0.025, 0.013, 16
@@ -38,7 +31,7 @@ def tet_volumes(mesh):
     return np.einsum("ij,ij->i", b - a, np.cross(c - a, d - a)) / 6
 
 
-@needs_plugin
+@needs_geometry
 def test_chisel_regions_volume_and_carbide():
     target = 0.006
     tool = geometry.build("chisel", target_edge=target)
@@ -59,7 +52,7 @@ def test_chisel_regions_volume_and_carbide():
     assert q["ninverted"] == 0 and q["min_dihedral_deg"] > 3
 
 
-@needs_plugin
+@needs_geometry
 def test_chisel_is_deterministic():
     # without perturbation to stay fast; the C test covers the full pipeline bit for bit
     a = geometry.chisel(target_edge=0.008, seed=4, perturb=False)
@@ -68,7 +61,7 @@ def test_chisel_is_deterministic():
     assert np.array_equal(np.asarray(a.tets), np.asarray(b.tets))
 
 
-@needs_plugin
+@needs_geometry
 def test_sweep_cs_surface_and_brs_union_match_their_closed_forms():
     cs = geometry.build("sweep", tetrahedralise=False)
     nodes, tris, _ = cs.surface
@@ -88,7 +81,7 @@ def test_sweep_cs_surface_and_brs_union_match_their_closed_forms():
     assert np.sum(area[regions == 3]) == pytest.approx(brs.info["area_rib"], rel=1e-9)
 
 
-@needs_plugin
+@needs_geometry
 def test_sweep_refuses_phi_outside_the_seed_range():
     with pytest.raises(pywear.RangeError, match="phi"):
         geometry.sweep(ribbed=True, phi=0.02)
@@ -111,7 +104,7 @@ def write_cube_stl(path, skip=None):
     path.write_text("\n".join(lines) + "\n")
 
 
-@needs_plugin
+@needs_geometry
 def test_read_repairs_a_cube_and_refuses_an_open_one(tmp_path):
     good = tmp_path / "cube.stl"
     write_cube_stl(good)
@@ -139,7 +132,7 @@ def test_box_behnken_is_the_seeds_design():
         assert off in (0, 2)
 
 
-@needs_plugin
+@needs_geometry
 def test_stored_tools_use_the_plugins_keys_and_defaults():
     specs = {p.name: p for p in pywear.registry.params("geometry")}
     assert {"chisel", "sweep_cs", "sweep_brs_optimum"} <= set(geometry.tools())
@@ -155,7 +148,7 @@ def test_stored_tools_use_the_plugins_keys_and_defaults():
     assert (brs["phi"], brs["h"], brs["theta"], brs["lam"]) == (0.00888, 0.00105, 34.46, 0.00301)
 
 
-@needs_plugin
+@needs_geometry
 def test_graded_size_field_keys_and_refusals():
     # the graded Mesh_3 size field (docs/geometry.md, Meshing): off by default, the scalar sizes
     specs = {p.name: p for p in pywear.registry.params("geometry")}
